@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(seamtrack VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+# Every executable lands in <build>/bin (tools and scripts rely on it).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(SEAMTRACK_WERROR "Treat warnings as errors" OFF)
+option(SEAMTRACK_TESTS "Build the test suite" ON)
+option(SEAMTRACK_BENCHMARKS "Build seam-bench" ON)
+option(SEAMTRACK_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(SEAMTRACK_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+include(GNUInstallDirs)
+include(tools/cmake/SeamtrackTargets.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(tools/cmake/OpenCVModules.cmake)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(Threads REQUIRED)
+
+# Stages, in the order a frame travels through them. A stage folder that does
+# not exist yet is simply skipped, so stages can land one at a time.
+set(SEAMTRACK_STAGES common log config geometry sim vision calib robot control runtime)
+foreach(stage IN LISTS SEAMTRACK_STAGES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/CMakeLists.txt)
+    add_subdirectory(src/${stage})
+  endif()
+endforeach()
+
+add_subdirectory(tools)
+
+if(SEAMTRACK_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/seamtrack)

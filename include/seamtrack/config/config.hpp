@@ -1,0 +1,28 @@
+// The whole configuration file: typed sections, loaded all-or-nothing.
+// Keys and defaults are documented in docs/config.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "seamtrack/config/node.hpp"
+#include "seamtrack/config/sensor_config.hpp"
+#include "seamtrack/log/log.hpp"
+
+namespace seamtrack::config {
+
+struct Config {
+  std::string source;               // file it was read from
+  SensorConfig sensor = chapter_sensor();
+  log::LogConfig log{};
+  std::vector<std::string> notes;   // things worth logging once logging is up
+};
+
+// Throws ConfigError (file, line, column, key, value, reason) on any problem.
+Config load_config(const std::string& path);
+Config parse_config(const std::string& yaml_text, const std::string& name);
+Config parse_config(const Node& root);
+
+log::LogConfig parse_log(const Node& node);
+
+}  // namespace seamtrack::config

@@ -1,0 +1,1 @@
+seamtrack_stage(common SOURCES error.cpp DEPS Threads::Threads)

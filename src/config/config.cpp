@@ -1,0 +1,45 @@
+#include "seamtrack/config/config.hpp"
+
+#include <stdexcept>
+
+namespace seamtrack::config {
+
+log::LogConfig parse_log(const Node& node) {
+  node.expect_map().allow_only({"level", "sink", "identifier"});
+  log::LogConfig c;
+  if (auto n = node.find("level")) {
+    try {
+      c.level = log::parse_level(n->as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      n->fail(e.what());
+    }
+  }
+  if (auto n = node.find("sink")) {
+    try {
+      c.sink = log::parse_sink(n->as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      n->fail(e.what());
+    }
+  }
+  c.identifier = node.get<std::string>("identifier", c.identifier);
+  return c;
+}
+
+Config parse_config(const Node& root) {
+  Config c;
+  c.source = root.file();
+  if (root.is_null()) return c;  // an empty file: every default
+  root.expect_map().allow_only({"sensor", "log"});
+  if (auto n = root.find("sensor")) c.sensor = parse_sensor(*n, c.notes);
+  else c.notes.push_back(c.source + ": no sensor section; using the chapter's §6.3 sensor");
+  if (auto n = root.find("log")) c.log = parse_log(*n);
+  return c;
+}
+
+Config parse_config(const std::string& text, const std::string& name) {
+  return parse_config(Node::parse_text(text, name));
+}
+
+Config load_config(const std::string& path) { return parse_config(Node::parse_file(path)); }
+
+}  // namespace seamtrack::config

@@ -1,0 +1,105 @@
+#include "seamtrack/config/sensor_config.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "seamtrack/geometry/pose.hpp"
+
+namespace seamtrack::config {
+
+geometry::SensorModel SensorConfig::model() const {
+  return geometry::SensorModel(geometry::Camera(intrinsics, distortion), laser_plane, hand_eye);
+}
+
+SensorConfig chapter_sensor() {
+  SensorConfig s;
+  geometry::Mat3 r;
+  r << -0.1301, -0.6102, -0.7815,  //
+      -0.0299, 0.7903, -0.6120,    //
+      0.9911, -0.0562, -0.1210;
+  s.hand_eye = geometry::make_pose(geometry::nearest_rotation(r), {54.5258, -87.5896, 39.1279});
+  return s;
+}
+
+geometry::Pose parse_rigid_transform(const Node& node, std::vector<std::string>& notes) {
+  node.expect_sequence(4);
+  geometry::Mat4 m;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Node row = node[i];
+    row.expect_sequence(4);
+    for (std::size_t j = 0; j < 4; ++j) m(Eigen::Index(i), Eigen::Index(j)) = row[j].as<double>();
+  }
+  const Node last = node[3];
+  for (std::size_t j = 0; j < 4; ++j) {
+    const double want = j == 3 ? 1.0 : 0.0;
+    if (m(3, Eigen::Index(j)) != want) last[j].fail(j == 3 ? "bottom row must be [0, 0, 0, 1]" : "bottom row must be [0, 0, 0, 1]");
+  }
+  const geometry::Mat3 r = m.topLeftCorner<3, 3>();
+  const auto check = geometry::check_rotation(r);
+  char buf[160];
+  if (check.orthonormality_error > kRotationTolerance) {
+    std::snprintf(buf, sizeof buf, "rotation is not orthonormal: max |R^T R - I| = %.3g exceeds %.0e",
+                  check.orthonormality_error, kRotationTolerance);
+    node.fail(buf);
+  }
+  if (check.determinant < 0) node.fail("rotation has determinant -1 (a reflection, not a rotation)");
+  geometry::Mat3 rr = r;
+  if (check.orthonormality_error > 1e-12) {
+    rr = geometry::nearest_rotation(r);
+    std::snprintf(buf, sizeof buf, "%s:%d: %s: rotation orthonormal only to %.2g; re-orthonormalised",
+                  node.file().c_str(), node.line(), node.path().c_str(), check.orthonormality_error);
+    notes.emplace_back(buf);
+  }
+  return geometry::make_pose(rr, m.topRightCorner<3, 1>());
+}
+
+SensorConfig parse_sensor(const Node& node, std::vector<std::string>& notes) {
+  node.expect_map().allow_only({"image", "intrinsics", "distortion", "laser_plane", "hand_eye"});
+  SensorConfig s;
+
+  const Node image = node.at("image");
+  image.expect_map().allow_only({"width", "height"});
+  for (const char* key : {"width", "height"}) {
+    const Node n = image.at(key);
+    const int v = n.as<int>();
+    if (v < 16 || v > 16384) n.fail("image size must be in [16, 16384] pixels");
+    (key[0] == 'w' ? s.width : s.height) = v;
+  }
+
+  const Node k = node.at("intrinsics");
+  k.expect_map().allow_only({"kx", "ky", "u0", "v0"});
+  s.intrinsics.kx = k.at("kx").positive();
+  s.intrinsics.ky = k.at("ky").positive();
+  s.intrinsics.u0 = k.at("u0").as<double>();
+  s.intrinsics.v0 = k.at("v0").as<double>();
+  if (s.intrinsics.u0 < 0 || s.intrinsics.u0 > s.width - 1) k.at("u0").fail("principal point must lie inside the image width");
+  if (s.intrinsics.v0 < 0 || s.intrinsics.v0 > s.height - 1) k.at("v0").fail("principal point must lie inside the image height");
+
+  if (auto d = node.find("distortion"); d && !d->is_null()) {
+    d->expect_sequence(5);
+    s.distortion = {(*d)[0].as<double>(), (*d)[1].as<double>(), (*d)[2].as<double>(), (*d)[3].as<double>(),
+                    (*d)[4].as<double>()};
+  }
+
+  const Node p = node.at("laser_plane");
+  p.expect_map().allow_only({"a", "b", "c"});
+  s.laser_plane = {p.at("a").as<double>(), p.at("b").as<double>(), p.at("c").as<double>()};
+  const double n = s.laser_plane.normal().norm();
+  if (n == 0) p.fail("a, b and c are all zero: the plane lies at infinity");
+  // a x + b y + c z + 1 = 0 lies 1/|n| from the camera centre; closer than 1 mm means
+  // the plane (practically) passes through the camera centre, which images as a line.
+  if (1.0 / n < 1.0) p.fail("plane passes within 1 mm of the camera centre (1/|(a,b,c)| < 1 mm)");
+  // Some pixel must see the plane in front of the camera, or no stripe can ever be imaged.
+  bool visible = false;
+  for (double u : {0.0, s.width - 1.0})
+    for (double v : {0.0, s.height - 1.0}) {
+      const geometry::Vec2 xy((u - s.intrinsics.u0) / s.intrinsics.kx, (v - s.intrinsics.v0) / s.intrinsics.ky);
+      visible = visible || static_cast<bool>(geometry::intersect_ray(s.laser_plane, xy));
+    }
+  if (!visible) p.fail("the plane lies behind the camera for every pixel of the image");
+
+  s.hand_eye = parse_rigid_transform(node.at("hand_eye"), notes);
+  return s;
+}
+
+}  // namespace seamtrack::config

@@ -1,0 +1,6 @@
+# error: {file}:5:20: sensor.laser_plane.a: '.nan': must be a finite number
+sensor:
+  image: {width: 768, height: 576}
+  intrinsics: {kx: 2663.8, ky: 2655.9, u0: 445.7, v0: 321.0}
+  laser_plane: {a: .nan, b: 0.004382, c: -0.004470}
+  hand_eye: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]

@@ -1,0 +1,6 @@
+# error: {file}:5:16: sensor.laser_plane: plane passes within 1 mm of the camera centre (1/|(a,b,c)| < 1 mm)
+sensor:
+  image: {width: 768, height: 576}
+  intrinsics: {kx: 2663.8, ky: 2655.9, u0: 445.7, v0: 321.0}
+  laser_plane: {a: 0, b: 200, c: -5}
+  hand_eye: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]

@@ -1,0 +1,6 @@
+# error: {file}:4:44: sensor.intrinsics.u0: '900': principal point must lie inside the image width
+sensor:
+  image: {width: 768, height: 576}
+  intrinsics: {kx: 2663.8, ky: 2655.9, u0: 900, v0: 321.0}
+  laser_plane: {a: -0.000862, b: 0.004382, c: -0.004470}
+  hand_eye: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]

@@ -1,0 +1,3 @@
+# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log)
+log: {level: info}
+sensr: {}

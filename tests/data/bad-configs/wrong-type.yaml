@@ -1,0 +1,6 @@
+# error: {file}:4:20: sensor.intrinsics.kx: 'big': expected a number
+sensor:
+  image: {width: 768, height: 576}
+  intrinsics: {kx: big, ky: 2655.9, u0: 445.7, v0: 321.0}
+  laser_plane: {a: -0.000862, b: 0.004382, c: -0.004470}
+  hand_eye: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]

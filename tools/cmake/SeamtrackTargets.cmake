@@ -1,0 +1,43 @@
+# Shared compile settings for every seamtrack target.
+add_library(seamtrack_options INTERFACE)
+target_compile_options(seamtrack_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+  -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+if(SEAMTRACK_WERROR)
+  target_compile_options(seamtrack_options INTERFACE -Werror)
+endif()
+if(SEAMTRACK_SANITIZE)
+  target_compile_options(seamtrack_options INTERFACE
+    -fsanitize=${SEAMTRACK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(seamtrack_options INTERFACE -fsanitize=${SEAMTRACK_SANITIZE})
+endif()
+
+# seamtrack_stage(NAME SOURCES... [DEPS ...]) -> library seamtrack_<NAME>
+function(seamtrack_stage name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(seamtrack_${name} STATIC ${ARG_SOURCES})
+  add_library(seamtrack::${name} ALIAS seamtrack_${name})
+  target_include_directories(seamtrack_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(seamtrack_${name} PUBLIC seamtrack_options ${ARG_DEPS})
+  set_target_properties(seamtrack_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# seamtrack_tool(NAME SOURCES... [DEPS ...]) -> executable <build>/bin/NAME
+function(seamtrack_tool name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE seamtrack_options ${ARG_DEPS})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+# seamtrack_test(NAME SOURCES... [DEPS ...]) -> gtest binary registered with CTest
+function(seamtrack_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE seamtrack_options ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    SEAMTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SEAMTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is needed, builds, runs the whole suite.
+#   BUILD_DIR   build tree (default: build)
+#   SANITIZE    '' (default), 'address,undefined' or 'thread'
+#   CTEST_ARGS  extra ctest arguments (e.g. -L geometry)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+bash tools/setup/install-deps.sh
+
+BUILD_DIR=${BUILD_DIR:-build}
+SANITIZE=${SANITIZE:-}
+JOBS=${JOBS:-$(nproc)}
+
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSEAMTRACK_WERROR=ON -DSEAMTRACK_SANITIZE="$SANITIZE"
+cmake --build "$BUILD_DIR" -j "$JOBS"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
+# shellcheck disable=SC2086
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 600 ${CTEST_ARGS:-}
