@@ -1,0 +1,12 @@
+if(SEAMTRACK_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  # Every *_bench.cpp here adds a suite; the stages each links are listed below.
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+  seamtrack_tool(seam-bench SOURCES main.cpp ${bench_sources}
+    DEPS benchmark::benchmark seamtrack_geometry seamtrack_config)
+  foreach(stage IN ITEMS sim capture vision calib robot control runtime)
+    if(TARGET seamtrack_${stage})
+      target_link_libraries(seam-bench PRIVATE seamtrack_${stage})
+    endif()
+  endforeach()
+endif()
