@@ -1,1 +1,1 @@
-seamtrack_test(common_tests SOURCES spsc_queue_test.cpp DEPS seamtrack_common LABELS common)
+seamtrack_test(common_tests SOURCES spsc_queue_test.cpp DEPS seamtrack_common LABELS "common;tsan")

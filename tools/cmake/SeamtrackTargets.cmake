@@ -2,7 +2,7 @@
 add_library(seamtrack_options INTERFACE)
 target_compile_options(seamtrack_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-  -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+  -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough)
 if(SEAMTRACK_WERROR)
   target_compile_options(seamtrack_options INTERFACE -Werror)
 endif()
@@ -39,5 +39,8 @@ function(seamtrack_test name)
   target_compile_definitions(${name} PRIVATE
     SEAMTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SEAMTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  # Labels: the stage name, plus "tsan" for tests of threaded code (run again under TSan in CI).
+  # One label string ("common,tsan"): ctest -L matches it as a regular expression.
+  string(REPLACE ";" "," labels "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()

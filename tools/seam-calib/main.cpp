@@ -1,0 +1,22 @@
+// seam-calib: sensor calibration and checks. Subcommands live in their own files.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "commands.hpp"
+#include "seamtrack/common/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"seam-calib: calibrate and check a laser-stripe sensor"};
+  app.require_subcommand(1);
+  seamtrack::tools::add_check_gains(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const seamtrack::Error& e) {
+    std::fprintf(stderr, "seam-calib: %s\n", e.what());
+    return 1;
+  }
+  return seamtrack::tools::exit_code();
+}
