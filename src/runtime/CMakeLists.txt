@@ -1,2 +1,2 @@
-seamtrack_stage(runtime SOURCES realtime.cpp histogram.cpp
-  DEPS seamtrack_common seamtrack_log seamtrack_config Threads::Threads)
+seamtrack_stage(runtime SOURCES realtime.cpp histogram.cpp status_server.cpp
+  DEPS seamtrack_common seamtrack_log seamtrack_config nlohmann_json::nlohmann_json Threads::Threads)

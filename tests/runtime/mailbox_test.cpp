@@ -38,14 +38,17 @@ TEST(Mailbox, TwoThreadsNeverSeeATornOrOlderValue) {
   std::uint64_t last = 0, reads = 0;
   bool ok = true;
   Cmd c{};
-  while (!done.load(std::memory_order_acquire) || box.read(c)) {
-    if (!box.read(c)) continue;
-    ok = ok && c.seq > last && c.dx == double(c.seq) && c.dy == 2.0 * double(c.seq) && c.dz == -double(c.seq);
-    last = c.seq;
-    ++reads;
+  for (;;) {
+    const bool finished = done.load(std::memory_order_acquire);
+    if (box.read(c)) {
+      ok = ok && c.seq > last && c.dx == double(c.seq) && c.dy == 2.0 * double(c.seq) && c.dz == -double(c.seq);
+      last = c.seq;
+      ++reads;
+    } else if (finished) {
+      break;
+    }
   }
   writer.join();
-  if (box.read(c)) last = c.seq;
   EXPECT_TRUE(ok);
   EXPECT_GT(reads, 0u);
   EXPECT_EQ(last, kWrites);
