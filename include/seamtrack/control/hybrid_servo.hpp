@@ -1,0 +1,123 @@
+// The hybrid visual servo of §6.2, one step per frame:
+//  - along the seam, position-based: the last n+1 seam points, carried into the
+//    current end-effector frame through the executed moves, give the seam
+//    direction by a line fit; Δl = K · direction with K = speed · period;
+//  - across it, image-based: the error [du, dv] between the desired image point
+//    (recorded at teach) and the feature, mapped by J-hat(u, v) of (38) into an
+//    end-effector-frame error, then a PID per axis with anti-windup → Δs.
+// Δ = Δs + Δl is the relative move of the end-effector.
+//
+// Sign: Δ is the motion of the end-effector in its own frame, so a world-fixed
+// point moves by -Δ in end-effector coordinates; the image loop therefore
+// commands Δs = -PID(J-hat e), which makes the loop gain of (49) +Kp.
+//
+// Look-ahead mode (beyond the chapter): the stripe runs ahead of the torch, so
+// measured seam points are kept in the world frame and the torch is steered onto
+// the measured path when it gets there, with the path's tangent as feed-forward.
+// It needs the robot's pose w_T_e each step. Until the torch reaches the first
+// measured point it uses the image-space law.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "seamtrack/control/move.hpp"
+#include "seamtrack/geometry/sensor_model.hpp"
+
+namespace seamtrack::control {
+
+enum class ServoMode : std::uint8_t { image_space, look_ahead };
+
+struct ServoGains {
+  geometry::Mat3 kp = 0.5 * geometry::Mat3::Identity();
+  geometry::Mat3 ki = geometry::Vec3(0.05, 0.01, 0.02).asDiagonal();
+  geometry::Mat3 kd = geometry::Mat3::Zero();
+  double integral_limit_mm = 5.0;  // anti-windup: |Ki ∫e| per axis
+};
+
+struct ServoSettings {
+  ServoMode mode = ServoMode::image_space;
+  ServoGains gains;
+  double speed_mm_s = 3.0;
+  double period_s = 0.04;  // one frame
+  int fit_points = 8;      // n + 1 points for the seam direction (2 .. kMaxPoints)
+  // Initial guess of the seam direction in the end-effector frame (travel
+  // direction), used before enough points exist and to orient the fit.
+  geometry::Vec3 travel_direction = geometry::Vec3::UnitY();
+  geometry::Vec3 torch_tcp = geometry::Vec3::Zero();  // torch tip in the end-effector frame
+};
+
+struct Feature {
+  bool valid = false;
+  geometry::Vec2 pixel = geometry::Vec2::Zero();     // seam point, distorted pixel as measured
+  geometry::Vec3 point_ee = geometry::Vec3::Zero();  // triangulated, end-effector frame
+};
+
+enum class StepStatus : std::uint8_t {
+  tracking,      // feature used
+  coasting,      // no feature this frame: along-seam motion only
+  approaching,   // look-ahead: torch not yet at the first measured point
+  not_taught,    // no desired image point: nothing commanded
+};
+
+const char* to_string(StepStatus s) noexcept;
+
+struct StepResult {
+  Move move;                                             // Δ, before the safety gate
+  geometry::Vec3 correction = geometry::Vec3::Zero();    // Δs, the cross-seam part
+  geometry::Vec3 along = geometry::Vec3::Zero();         // Δl
+  geometry::Vec2 error_px = geometry::Vec2::Zero();      // desired - measured
+  geometry::Vec3 error_mm = geometry::Vec3::Zero();      // J-hat e, or the torch-to-path error
+  geometry::Vec3 direction = geometry::Vec3::Zero();     // fitted seam direction (E frame)
+  StepStatus status = StepStatus::not_taught;
+};
+
+class HybridServo {
+public:
+  static constexpr int kMaxPoints = 64;      // direction fit history
+  static constexpr int kMaxPathPoints = 512; // look-ahead path buffer
+
+  HybridServo(const geometry::SensorModel& estimated_sensor, const ServoSettings& settings);
+
+  // Arc off, torch placed by the operator: the current feature becomes the
+  // desired image point (§6.3).
+  void teach(const geometry::Vec2& desired_pixel) noexcept;
+  bool taught() const noexcept { return taught_; }
+  const geometry::Vec2& desired_pixel() const noexcept { return desired_; }
+
+  // Gains and speed may change at a frame boundary (live config).
+  void set_settings(const ServoSettings& s) noexcept;
+  const ServoSettings& settings() const noexcept { return settings_; }
+  void reset() noexcept;  // clears history and integrators, keeps the taught point
+
+  // One frame. executed: eOld_T_eNew, the end-effector motion since the last
+  // step (from the robot's position, or the acknowledged moves). w_T_e: the
+  // current pose (look-ahead mode only; ignored otherwise).
+  StepResult step(const Feature& feature, const geometry::Pose& executed,
+                  const geometry::Pose& w_T_e = geometry::Pose::Identity()) noexcept;
+
+private:
+  geometry::Vec3 fit_direction() const noexcept;
+  geometry::Vec3 pid(const geometry::Vec3& error) noexcept;
+  bool look_ahead(const geometry::Pose& w_T_e, geometry::Vec3& error_e, geometry::Vec3& tangent_e) noexcept;
+
+  geometry::SensorModel sensor_;
+  ServoSettings settings_;
+  geometry::Vec2 desired_ = geometry::Vec2::Zero();
+  bool taught_ = false;
+
+  std::array<geometry::Vec3, kMaxPoints> points_{};  // seam points, current E frame
+  int n_points_ = 0;
+  int head_ = 0;
+  geometry::Vec3 direction_ = geometry::Vec3::UnitY();
+
+  std::array<geometry::Vec3, kMaxPathPoints> path_{};  // look-ahead: seam points, world frame
+  int path_count_ = 0;
+  int path_head_ = 0;
+
+  geometry::Vec3 integral_ = geometry::Vec3::Zero();
+  geometry::Vec3 last_error_ = geometry::Vec3::Zero();
+  bool have_last_error_ = false;
+};
+
+}  // namespace seamtrack::control

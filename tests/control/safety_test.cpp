@@ -1,0 +1,84 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "seamtrack/control/safety.hpp"
+
+using namespace seamtrack::control;
+using seamtrack::geometry::Vec3;
+
+TEST(Safety, InsideLimitsPassesUntouched) {
+  SafetyGate g({});
+  Move m{{0.1, 0.05, 0}, {0, 0, 0}};
+  EXPECT_EQ(g.check(m, {0.05, 0, 0}, 0.04), SafetyVerdict::ok);
+  EXPECT_DOUBLE_EQ(m.translation.x(), 0.1);
+  EXPECT_DOUBLE_EQ(g.accumulated_correction().x(), 0.05);
+}
+
+TEST(Safety, NonFiniteIsAlwaysHeld) {
+  SafetyGate g({});
+  Move m{{NAN, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(g.check(m, {0, 0, 0}, 0.04), SafetyVerdict::hold_not_finite);
+  EXPECT_EQ(m.translation, Vec3::Zero());
+  Move m2{{0, 0, 0}, {0, INFINITY, 0}};
+  EXPECT_TRUE(is_hold(g.check(m2, {0, 0, 0}, 0.04)));
+}
+
+TEST(Safety, StepAndSpeedClipOrHold) {
+  SafetyLimits l;
+  l.max_step_mm = 1.0;
+  l.max_speed_mm_s = 10.0;  // 0.4 mm per 40 ms frame
+  SafetyGate clip(l);
+  Move m{{3, 4, 0}, {0, 0, 0}};
+  EXPECT_EQ(clip.check(m, {0, 0, 0}, 0.04), SafetyVerdict::clipped_speed);
+  EXPECT_NEAR(m.translation.norm(), 0.4, 1e-12);
+  EXPECT_NEAR(m.translation.x() / m.translation.y(), 0.75, 1e-12);  // direction kept
+  l.action = LimitAction::hold;
+  SafetyGate hold(l);
+  Move m2{{3, 4, 0}, {0, 0, 0}};
+  EXPECT_EQ(hold.check(m2, {0, 0, 0}, 0.04), SafetyVerdict::hold_speed);
+  EXPECT_EQ(m2.translation, Vec3::Zero());
+  Move m3{{0, 0.8, 0}, {0, 0, 0}};
+  EXPECT_EQ(hold.check(m3, {0, 0, 0}, 1.0), SafetyVerdict::ok);
+  Move m4{{0, 1.5, 0}, {0, 0, 0}};
+  EXPECT_EQ(hold.check(m4, {0, 0, 0}, 1.0), SafetyVerdict::hold_step);
+}
+
+TEST(Safety, AccumulatedCorrectionIsBounded) {
+  SafetyLimits l;
+  l.max_correction_mm = 2.0;
+  SafetyGate g(l);
+  double sent = 0;
+  for (int i = 0; i < 10; ++i) {
+    Move m{{0.5, 0.1, 0}, {0, 0, 0}};
+    g.check(m, {0.5, 0, 0}, 0.04);
+    sent += m.translation.x();
+  }
+  EXPECT_NEAR(g.accumulated_correction().norm(), 2.0, 1e-12);
+  EXPECT_NEAR(sent, 2.0, 1e-12);
+  l.action = LimitAction::hold;
+  g.set_limits(l);
+  Move m{{0.5, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(g.check(m, {0.5, 0, 0}, 0.04), SafetyVerdict::hold_correction);
+}
+
+TEST(Safety, EnvelopeHoldsBeforeLeaving) {
+  SafetyLimits l;
+  l.envelope_enabled = true;
+  l.envelope_min = {0, 0, 0};
+  l.envelope_max = {100, 100, 100};
+  SafetyGate g(l);
+  Move in{{0.5, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(g.check(in, {0, 0, 0}, 0.04, {50, 50, 50}), SafetyVerdict::ok);
+  Move out{{0.5, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(g.check(out, {0, 0, 0}, 0.04, {99.8, 50, 50}), SafetyVerdict::hold_envelope);
+}
+
+TEST(Safety, RotationStepLimit) {
+  SafetyLimits l;
+  l.max_step_deg = 0.5;
+  SafetyGate g(l);
+  Move m{{0, 0, 0}, {0, 0, 1.0 * M_PI / 180}};
+  EXPECT_EQ(g.check(m, {0, 0, 0}, 0.04), SafetyVerdict::clipped_step);
+  EXPECT_NEAR(m.rotation.norm() * 180 / M_PI, 0.5, 1e-12);
+}
