@@ -1,0 +1,15 @@
+// Ground truth as one JSON object per frame (the JSON-lines file of seam-render).
+// Pixels in OpenCV convention; mm; poses as a row-major 4x4 w_T_e and as
+// [x, y, z, roll, pitch, yaw] with the angles in degrees (Rz(yaw) Ry(pitch) Rx(roll)).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "seamtrack/sim/renderer.hpp"
+
+namespace seamtrack::sim {
+
+nlohmann::json to_json(const FeaturePoint& p);
+nlohmann::json to_json(const GroundTruth& gt, RenderStatus status, bool with_centre_line = true);
+
+}  // namespace seamtrack::sim

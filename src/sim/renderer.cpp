@@ -1,0 +1,561 @@
+#include "seamtrack/sim/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "seamtrack/geometry/pose.hpp"
+#include "seamtrack/sim/random.hpp"
+
+namespace seamtrack::sim {
+
+using geometry::Pose;
+using geometry::Vec2;
+using geometry::Vec3;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kMaxSamples = 16384;
+constexpr std::size_t kNoiseTable = std::size_t(1) << 20;
+constexpr double kFwhmPerSigma = 2.3548200450309493;
+// Cross-section coordinates (right, up) of a world point in a seam frame.
+Vec2 local(const SeamFrame& f, const Vec3& p) noexcept {
+  const Vec3 d = p - f.origin;
+  return {-d.dot(f.left), d.dot(f.up)};
+}
+Vec2 segment_normal(const ProfileSegment& s) noexcept {
+  const Vec2 e = (s.b - s.a).normalized();
+  return {-e.y(), e.x()};  // pieces run left to right, so this points out of the material
+}
+}  // namespace
+
+std::string_view to_string(RenderStatus s) noexcept {
+  switch (s) {
+    case RenderStatus::ok: return "ok";
+    case RenderStatus::no_seam_crossing: return "the laser plane does not cross the seam near the sensor";
+    case RenderStatus::bad_pose: return "w_T_e is not a finite rigid transform";
+    case RenderStatus::bad_image: return "image view does not match the sensor image size";
+  }
+  return "unknown";
+}
+
+Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
+  sensor_ = scene_.sensor.model();
+  path_ = SeamPath(scene_.path);
+  w_ = scene_.sensor.width;
+  h_ = scene_.sensor.height;
+
+  // The nominal seam frame in E: the seam point is where the image centre's ray meets
+  // the laser plane, the seam crosses the plane along its normal (travelling away
+  // from the camera), and "up" points back towards the camera within the plane.
+  const auto hit = sensor_.pixel_to_end_effector({(w_ - 1) / 2.0, (h_ - 1) / 2.0});
+  if (!hit) throw Error("sim: the image centre does not see the laser plane in front of the camera");
+  const Vec3 p = hit.point, cam = sensor_.e_T_c().translation();
+  Vec3 t = (sensor_.e_T_c().linear() * sensor_.plane().normal()).normalized();
+  if (t.dot(p - cam) < 0) t = -t;
+  Vec3 up = cam - p;
+  up = (up - up.dot(t) * t).normalized();
+  geometry::Mat3 r;
+  r.col(0) = t;
+  r.col(1) = up.cross(t);
+  r.col(2) = up;
+  e_T_seam_ = geometry::make_pose(r, p);
+  const Vec3 p_c = sensor_.e_T_c().inverse() * p;
+  nominal_depth_ = p_c.z();
+  // Default laser source: the foot of the camera centre on the laser plane.
+  const Vec3 n = sensor_.plane().normal();
+  laser_c_ = scene_.optics.laser_origin_set ? scene_.optics.laser_origin_c : Vec3(-n / n.squaredNorm());
+  // Which way is "further from the sensor" in the image (the skewed tail's side).
+  const auto v0 = sensor_.end_effector_to_pixel(p), v1 = sensor_.end_effector_to_pixel(p - up);
+  far_is_down_ = !(v0 && v1) || v1->y() >= v0->y();
+
+  samples_.resize(kMaxSamples);
+  reflected_.resize(kMaxSamples);
+  light_.assign(std::size_t(w_) * std::size_t(h_), 0.0f);
+  clean_v_.assign(std::size_t(w_), 0.0f);
+  glow_col_.assign(std::size_t(w_), 0.0f);
+  halo_col_.assign(std::size_t(w_), 0.0f);
+  glow_row_.assign(std::size_t(h_), 0.0f);
+  halo_row_.assign(std::size_t(h_), 0.0f);
+  noise_.resize(kNoiseTable);
+  SplitMix rng(scene_.seed ^ 0x6e6f697365ull);
+  for (std::size_t i = 0; i < kNoiseTable; i += 2) {
+    const auto [a, b] = rng.gaussian_pair();
+    noise_[i] = float(a);
+    noise_[i + 1] = float(b);
+  }
+}
+
+GroundTruth Renderer::make_ground_truth() const {
+  GroundTruth gt;
+  gt.centre_v.assign(std::size_t(w_), float(kNaN));
+  gt.centre_intensity.assign(std::size_t(w_), 0.0f);
+  gt.crossings.assign(std::size_t(w_), 0);
+  return gt;
+}
+
+Pose Renderer::pose_on_seam(double s) const noexcept {
+  const auto& m = scene_.motion;
+  Pose offset = geometry::pose_from_xyz_rpy(m.offset, m.offset_rpy);
+  return path_.frame(s).pose() * offset * e_T_seam_.inverse();
+}
+
+Pose Renderer::pose_at(double t) const noexcept {
+  const auto& m = scene_.motion;
+  const double s = m.start + m.speed * t;
+  SeamFrame f = path_.frame(m.taught == TaughtPath::follow ? s : m.start);
+  if (m.taught == TaughtPath::straight) f.origin += (s - m.start) * f.tangent;
+  f.origin += m.lateral_rate * t * f.left;
+  return f.pose() * geometry::pose_from_xyz_rpy(m.offset, m.offset_rpy) * e_T_seam_.inverse();
+}
+
+double Renderer::find_crossing(double s) const noexcept {
+  for (int i = 0; i < 40; ++i) {
+    const SeamFrame f = path_.frame(s);
+    const double g = plane_n_w_.dot(f.origin) + plane_d_w_;
+    const double slope = plane_n_w_.dot(f.tangent);
+    if (std::abs(g) < 1e-10) return s;
+    if (std::abs(slope) < 0.05) return kNaN;  // seam (nearly) inside the laser plane
+    s -= std::clamp(g / slope, -50.0, 50.0);
+  }
+  return kNaN;
+}
+
+bool Renderer::locate(double y, double z, double s0, Hit& hit) const noexcept {
+  // Secant on the plane residual along the seam, started with the crossing's slope.
+  double h0 = plane_n_w_.dot(path_.frame(s0).point(y, z)) + plane_d_w_;
+  double s1 = s0 - h0 / plane_slope_;
+  for (int i = 0; i < 16; ++i) {
+    const Vec3 p = path_.frame(s1).point(y, z);
+    const double h1 = plane_n_w_.dot(p) + plane_d_w_;
+    if (std::abs(h1) < 1e-9) {
+      hit = {s1, p};
+      return true;
+    }
+    const double den = h1 - h0;
+    const double s2 = den != 0 ? s1 - h1 * (s1 - s0) / den : s1 - h1 / plane_slope_;
+    s0 = s1, h0 = h1, s1 = s2;
+    if (!std::isfinite(s1)) return false;
+  }
+  return false;
+}
+
+bool Renderer::sees(const Profile& p, const Hit& hit, double y, double z, std::size_t seg, bool laser) const noexcept {
+  const SeamFrame f = path_.frame(hit.s);
+  const Vec3 eye = laser ? Vec3(w_T_c_ * laser_c_) : Vec3(w_T_c_.translation());
+  if (seg < p.size) {
+    const Vec2 n2 = segment_normal(p.segments[seg]);
+    const Vec3 n3 = n2.x() * f.right() + n2.y() * f.up;
+    if (n3.dot(eye - hit.world) <= 0) return false;
+  }
+  return !p.blocked({y, z}, local(f, eye), seg);
+}
+
+double Renderer::dirt_factor(double s, double y) const noexcept {
+  const auto& d = scene_.disturbances.dirt;
+  if (!d.enabled) return 1.0;
+  double f = 1.0;
+  for (const auto& patch : d.patches)
+    if (s >= patch.s0 && s <= patch.s1 && y >= patch.y0 && y <= patch.y1) f = std::min(f, patch.reflectance);
+  return f;
+}
+
+void Renderer::sample_profile(const Profile& p) noexcept {
+  const auto& o = scene_.optics;
+  const double kx = sensor_.camera().intrinsics().kx;
+  const double step = 0.35 * nominal_depth_ / kx;  // mm per ~0.35 px at the nominal distance
+  const double sigma0 = o.fwhm_px / kFwhmPerSigma;
+  const double atten = scene_.disturbances.smoke.enabled ? 1.0 - scene_.disturbances.smoke.density : 1.0;
+  const Vec3 laser_w = w_T_c_ * laser_c_;
+  const double r0 = (laser_c_ - sensor_.e_T_c().inverse() * e_T_seam_.translation()).norm();
+  n_samples_ = 0;
+  double s_guess = seam_s_;
+  for (std::size_t i = 0; i < p.size; ++i) {
+    const auto& seg = p.segments[i];
+    const bool last_of_piece = i + 1 == p.size || p.segments[i + 1].piece != seg.piece;
+    const double len = (seg.b - seg.a).norm();
+    const int n = std::max(1, int(std::ceil(len / step)));
+    const Vec2 n2 = segment_normal(seg);
+    for (int k = 0; k <= n; ++k) {
+      if (k == n && !last_of_piece) break;  // the next segment starts here
+      if (n_samples_ >= samples_.size()) return;
+      const Vec2 q = seg.a + (seg.b - seg.a) * (double(k) / n);
+      Sample& sm = samples_[n_samples_++];
+      sm.segment = std::uint16_t(i);
+      sm.ok = false;
+      Hit hit{};
+      if (!locate(q.x(), q.y(), s_guess, hit)) continue;
+      s_guess = hit.s;
+      sm.s = hit.s;
+      sm.world = hit.world;
+      const Vec3 pc = c_T_w_ * hit.world;
+      const auto px = sensor_.camera().project(pc);
+      if (!px) continue;
+      sm.pixel = *px;
+      if (px->x() < -8 || px->x() > w_ + 8 || px->y() < -8 || px->y() > h_ + 8) continue;
+      if (!sees(p, hit, q.x(), q.y(), i, true) || !sees(p, hit, q.x(), q.y(), i, false)) continue;
+      const SeamFrame f = path_.frame(hit.s);
+      const Vec3 n3 = n2.x() * f.right() + n2.y() * f.up;
+      const Vec3 to_laser = laser_w - hit.world;
+      const double r = to_laser.norm();
+      const double incidence = n3.dot(to_laser) / r;
+      sm.intensity = float(o.peak * seg.albedo * dirt_factor(hit.s, q.x()) * incidence * (r0 / r) * atten);
+      const double dz = o.defocus_px_per_mm * (pc.z() - nominal_depth_ - o.focus_offset);
+      sm.sigma = float(std::sqrt(sigma0 * sigma0 + dz * dz));
+      sm.ok = true;
+    }
+  }
+}
+
+void Renderer::add_reflections(const Profile& p) noexcept {
+  n_reflected_ = 0;
+  const auto& rs = scene_.disturbances.reflection;
+  if (!rs.enabled) return;
+  const Vec3 laser_w = w_T_c_ * laser_c_, cam_w = w_T_c_.translation();
+  for (std::size_t i = 0; i < n_samples_; ++i) {
+    const Sample& sm = samples_[i];
+    Sample& out = reflected_[n_reflected_];
+    out.ok = false;
+    out.segment = std::uint16_t(p.size + sm.segment);  // keeps runs apart from direct light
+    if (sm.ok && p.segments[sm.segment].specular) {
+      // Mirror the incoming laser ray in the cross-section and follow it to the next surface.
+      const SeamFrame f = path_.frame(sm.s);
+      const Vec2 q = local(f, sm.world), l = local(f, laser_w);
+      const Vec2 n2 = segment_normal(p.segments[sm.segment]);
+      const Vec2 din = (q - l).normalized(), dr = din - 2 * din.dot(n2) * n2;
+      std::size_t j = 0;
+      const double t = p.cast(q, dr, sm.segment, j);
+      if (t > 0) {
+        const Vec2 hit2 = q + t * dr;
+        const Vec3 world = f.point(hit2.x(), hit2.y());
+        const Vec3 nj = segment_normal(p.segments[j]).x() * f.right() + segment_normal(p.segments[j]).y() * f.up;
+        if (nj.dot(cam_w - world) > 0 && !p.blocked(hit2, local(f, cam_w), j)) {
+          if (auto px = sensor_.camera().project(c_T_w_ * world)) {
+            out.pixel = *px;
+            out.world = world;
+            out.s = sm.s;
+            out.sigma = sm.sigma * 1.3f;  // a mirror of a rough surface blurs
+            out.intensity = float(sm.intensity * rs.ratio * -dr.dot(segment_normal(p.segments[j])));
+            out.segment = std::uint16_t(p.size + j);
+            out.ok = out.intensity > 0;
+          }
+        }
+      }
+    }
+    if (++n_reflected_ >= reflected_.size()) break;
+  }
+}
+
+// Consecutive usable samples of one piece, close together in the image, form the stripe.
+static bool joined(const auto& a, const auto& b, const Profile& p) noexcept {
+  if (!a.ok || !b.ok) return false;
+  const std::size_t sa = a.segment % p.size, sb = b.segment % p.size;
+  if (sa < p.size && sb < p.size && p.segments[sa].piece != p.segments[sb].piece) return false;
+  return (a.pixel - b.pixel).squaredNorm() < 16.0;
+}
+
+void Renderer::ground_truth_line(GroundTruth& gt) noexcept {
+  std::fill(gt.centre_v.begin(), gt.centre_v.end(), float(kNaN));
+  std::fill(gt.centre_intensity.begin(), gt.centre_intensity.end(), 0.0f);
+  std::fill(gt.crossings.begin(), gt.crossings.end(), std::uint8_t(0));
+  std::fill(clean_v_.begin(), clean_v_.end(), float(kNaN));
+  const std::uint16_t scrap_piece = scene_.disturbances.scrap.enabled && gt.scrap_in_view ? profile_.pieces - 1 : 0xffff;
+  for (std::size_t i = 0; i + 1 < n_samples_; ++i) {
+    const Sample &a = samples_[i], &b = samples_[i + 1];
+    const auto& sa = profile_.segments[a.segment];
+    const bool same_piece = sa.piece == profile_.segments[b.segment].piece;
+    const double du = b.pixel.x() - a.pixel.x();
+    if (!same_piece || du == 0) continue;
+    const int u0 = int(std::floor(std::min(a.pixel.x(), b.pixel.x()))) + 1;
+    const int u1 = int(std::floor(std::max(a.pixel.x(), b.pixel.x())));
+    for (int u = std::max(u0, 0); u <= std::min(u1, w_ - 1); ++u) {
+      const double t = (u - a.pixel.x()) / du;
+      const double v = a.pixel.y() + t * (b.pixel.y() - a.pixel.y());
+      // The clean geometric profile (no visibility, no scrap) for (32).
+      if (sa.piece != scrap_piece && std::isnan(clean_v_[std::size_t(u)])) clean_v_[std::size_t(u)] = float(v);
+      if (!joined(a, b, profile_)) continue;
+      const float in = float(a.intensity + t * (b.intensity - a.intensity));
+      auto& c = gt.crossings[std::size_t(u)];
+      if (c < 255) ++c;
+      if (in > gt.centre_intensity[std::size_t(u)]) {
+        gt.centre_intensity[std::size_t(u)] = in;
+        gt.centre_v[std::size_t(u)] = float(v);
+      }
+    }
+  }
+}
+
+void Renderer::fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept {
+  fp = FeaturePoint{};
+  const std::size_t k = std::size_t(f);
+  if (!p.has_feature[k] || f == Feature::centre || f == Feature::centre_foot) return;
+  fp.defined = true;
+  const Vec2 q = p.feature[k];
+  Hit hit{};
+  if (!locate(q.x(), q.y(), seam_s_, hit)) return;
+  fp.world = hit.world;
+  fp.camera = c_T_w_ * hit.world;
+  fp.end_effector = sensor_.e_T_c() * fp.camera;
+  if (auto px = sensor_.camera().project(fp.camera)) fp.pixel = *px;
+  fp.in_image = fp.pixel.x() >= -0.5 && fp.pixel.x() <= w_ - 0.5 && fp.pixel.y() >= -0.5 && fp.pixel.y() <= h_ - 0.5;
+  // On the stripe only if it lies on a surface segment that is lit and seen.
+  for (std::size_t i = 0; i < p.size; ++i) {
+    const auto& s = p.segments[i];
+    const Vec2 e = s.b - s.a;
+    const double t = std::clamp((q - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    if ((s.a + t * e - q).norm() < 1e-6) {
+      fp.on_stripe = fp.in_image && sees(p, hit, q.x(), q.y(), i, true) && sees(p, hit, q.x(), q.y(), i, false);
+      break;
+    }
+  }
+}
+
+void Renderer::geometric_centre(GroundTruth& gt) const noexcept {
+  auto& le = gt.features[std::size_t(Feature::left_edge)];
+  auto& re = gt.features[std::size_t(Feature::right_edge)];
+  if (!profile_.has_feature[std::size_t(Feature::centre)] || !le.defined || !re.defined) return;
+  auto& c = gt.features[std::size_t(Feature::centre)];
+  auto& foot = gt.features[std::size_t(Feature::centre_foot)];
+  c.defined = foot.defined = true;
+  // (32) on the clean profile, between the edges, against the main vector through them.
+  const Vec2 a = le.pixel, b = re.pixel;
+  if (b.x() == a.x()) return;
+  const double slope = (b.y() - a.y()) / (b.x() - a.x());
+  double area = 0, mu = 0, mv = 0;
+  const int u0 = std::max(0, int(std::ceil(std::min(a.x(), b.x())))), u1 = std::min(w_ - 1, int(std::floor(std::max(a.x(), b.x()))));
+  for (int u = u0; u <= u1; ++u) {
+    const double yp = clean_v_[std::size_t(u)];
+    if (std::isnan(yp)) continue;
+    const double yv = a.y() + slope * (u - a.x());
+    area += yp - yv;
+    mu += u * (yp - yv);
+    mv += 0.5 * (yp * yp - yv * yv);
+  }
+  if (area == 0) return;
+  c.pixel = {mu / area, mv / area};
+  const Vec2 d = (b - a).normalized();
+  foot.pixel = a + (c.pixel - a).dot(d) * d;
+  for (FeaturePoint* fp : {&c, &foot}) {
+    fp->in_image = fp->pixel.x() >= -0.5 && fp->pixel.x() <= w_ - 0.5 && fp->pixel.y() >= -0.5 && fp->pixel.y() <= h_ - 0.5;
+    if (const auto hit = sensor_.pixel_to_camera(fp->pixel)) {
+      fp->camera = hit.point;
+      fp->end_effector = sensor_.e_T_c() * hit.point;
+      fp->world = gt.w_T_e * fp->end_effector;
+    }
+  }
+}
+
+void Renderer::draw_column_gauss(int u, double v, double sn, double sf, double peak, bool far_down) noexcept {
+  if (u < 0 || u >= w_ || peak <= 0) return;
+  const double s_up = far_down ? sn : sf, s_down = far_down ? sf : sn;
+  const int v0 = std::max(0, int(std::floor(v - 3.5 * s_up))), v1 = std::min(h_ - 1, int(std::ceil(v + 3.5 * s_down)));
+  const double speckle = scene_.optics.speckle;
+  for (int y = v0; y <= v1; ++y) {
+    const double d = y - v, s = d < 0 ? s_up : s_down;
+    float val = float(peak * std::exp(-0.5 * d * d / (s * s)));
+    const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(u);
+    if (speckle > 0) val *= std::max(0.0f, 1.0f + float(speckle) * noise_[(idx * 0x9E3779B1u + speckle_seed_) & (kNoiseTable - 1)]);
+    light_[idx] = std::max(light_[idx], val);
+  }
+}
+
+void Renderer::draw_row_gauss(int v, double u, double sigma, double peak) noexcept {
+  if (v < 0 || v >= h_ || peak <= 0) return;
+  const int u0 = std::max(0, int(std::floor(u - 3.5 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(u + 3.5 * sigma)));
+  const double speckle = scene_.optics.speckle;
+  for (int x = u0; x <= u1; ++x) {
+    const double d = x - u;
+    float val = float(peak * std::exp(-0.5 * d * d / (sigma * sigma)));
+    const std::size_t idx = std::size_t(v) * std::size_t(w_) + std::size_t(x);
+    if (speckle > 0) val *= std::max(0.0f, 1.0f + float(speckle) * noise_[(idx * 0x9E3779B1u + speckle_seed_) & (kNoiseTable - 1)]);
+    light_[idx] = std::max(light_[idx], val);
+  }
+}
+
+void Renderer::draw_disc(const Vec2& c, double sigma, double peak) noexcept {
+  const int u0 = std::max(0, int(std::floor(c.x() - 3 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(c.x() + 3 * sigma)));
+  const int v0 = std::max(0, int(std::floor(c.y() - 3 * sigma))), v1 = std::min(h_ - 1, int(std::ceil(c.y() + 3 * sigma)));
+  for (int y = v0; y <= v1; ++y)
+    for (int x = u0; x <= u1; ++x) {
+      const double d2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
+      const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(x);
+      light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d2 / (sigma * sigma))));
+    }
+}
+
+void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
+  const double skew = scene_.optics.skew;
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    const Sample &a = s[i], &b = s[i + 1];
+    if (!joined(a, b, profile_)) {
+      // Round off run ends so a broken stripe does not end in a hard edge.
+      if (a.ok && (i == 0 || !joined(s[i - 1], a, profile_)) && !(b.ok && joined(a, b, profile_)))
+        draw_disc(a.pixel + Vec2(0, dv), a.sigma, a.intensity * scale);
+      continue;
+    }
+    const Vec2 pa = a.pixel + Vec2(0, dv), pb = b.pixel + Vec2(0, dv);
+    const double du = pb.x() - pa.x(), dvv = pb.y() - pa.y();
+    if (std::abs(du) >= std::abs(dvv)) {
+      const double stretch = std::sqrt(1 + (dvv / du) * (dvv / du));
+      const int u0 = int(std::floor(std::min(pa.x(), pb.x()))) + 1, u1 = int(std::floor(std::max(pa.x(), pb.x())));
+      for (int u = std::max(u0, 0); u <= std::min(u1, w_ - 1); ++u) {
+        const double t = (u - pa.x()) / du;
+        const double sg = (a.sigma + t * (b.sigma - a.sigma)) * stretch;
+        draw_column_gauss(u, pa.y() + t * dvv, sg, sg * skew, (a.intensity + t * (b.intensity - a.intensity)) * scale,
+                          far_is_down_);
+      }
+    } else {
+      const double stretch = std::sqrt(1 + (du / dvv) * (du / dvv));
+      const int v0 = int(std::floor(std::min(pa.y(), pb.y()))) + 1, v1 = int(std::floor(std::max(pa.y(), pb.y())));
+      for (int v = std::max(v0, 0); v <= std::min(v1, h_ - 1); ++v) {
+        const double t = (v - pa.y()) / dvv;
+        draw_row_gauss(v, pa.x() + t * du, (a.sigma + t * (b.sigma - a.sigma)) * stretch,
+                       (a.intensity + t * (b.intensity - a.intensity)) * scale);
+      }
+    }
+    // The last sample of a run gets its end cap.
+    if (i + 2 >= s.size() || !joined(b, s[i + 2], profile_)) draw_disc(pb, b.sigma, b.intensity * scale);
+    if (i == 0 || !joined(s[i - 1], a, profile_)) draw_disc(pa, a.sigma, a.intensity * scale);
+  }
+}
+
+void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
+  const auto& d = scene_.disturbances;
+  SplitMix rng(seed ^ 0x617263ull);
+  glow_a_ = halo_a_ = 0;
+  veil_ = d.smoke.enabled ? float(d.smoke.density * d.smoke.veil) : 0.0f;
+  Vec2 arc_px((w_ - 1) / 2.0, (h_ - 1) / 2.0);
+  bool arc_seen = false;
+  if (d.arc.enabled) {
+    // The torch sits on the seam `behind` mm back; its arc burns at the root.
+    const double s_arc = seam_s_ - d.arc.behind;
+    const SeamFrame f = path_.frame(s_arc);
+    const Vec2 root = profile_.has_feature[std::size_t(Feature::root)] ? profile_.feature[std::size_t(Feature::root)] : Vec2::Zero();
+    const Vec3 pc = c_T_w_ * f.point(root.x(), root.y());
+    if (auto px = sensor_.camera().project(pc)) {
+      arc_px = *px;
+      arc_seen = true;
+      const double kx = sensor_.camera().intrinsics().kx;
+      const double rc = d.arc.radius * kx / pc.z(), rh = d.arc.halo_radius * kx / pc.z();
+      const double flicker = 1 + d.arc.flicker * (2 * rng.uniform() - 1);
+      glow_a_ = float(d.arc.intensity * flicker);
+      halo_a_ = float(d.arc.halo_intensity * flicker);
+      for (int u = 0; u < w_; ++u) {
+        const double x = u - px->x();
+        glow_col_[std::size_t(u)] = float(std::exp(-0.5 * x * x / (rc * rc)));
+        halo_col_[std::size_t(u)] = float(std::exp(-0.5 * x * x / (rh * rh)));
+      }
+      for (int v = 0; v < h_; ++v) {
+        const double y = v - px->y();
+        glow_row_[std::size_t(v)] = float(std::exp(-0.5 * y * y / (rc * rc)));
+        halo_row_[std::size_t(v)] = float(std::exp(-0.5 * y * y / (rh * rh)));
+      }
+      gt.arc_on = true;
+    }
+  }
+  if (d.spatter.enabled) {
+    // Droplets fly out of the arc; each is a streak (motion blur within the exposure).
+    const int n = int(d.spatter.count * (0.5 + rng.uniform()));
+    const double spread = 0.35 * std::min(w_, h_);
+    for (int i = 0; i < n; ++i) {
+      const double ang = 2 * M_PI * rng.uniform();
+      const Vec2 dir(std::cos(ang), std::sin(ang));
+      const Vec2 start = arc_seen ? Vec2(arc_px + dir * spread * rng.uniform())
+                                  : Vec2(w_ * rng.uniform(), h_ * rng.uniform());
+      const double len = d.spatter.length_px * (0.3 + 1.4 * rng.uniform());
+      const double peak = d.spatter.intensity * (0.5 + rng.uniform());
+      const double bend = 0.02 * (2 * rng.uniform() - 1);
+      Vec2 p = start, dd = dir;
+      for (double t = 0; t < len; t += 0.5) {
+        draw_disc(p, 0.7, peak * (1 - 0.5 * t / len));
+        dd = (dd + bend * Vec2(-dd.y(), dd.x())).normalized();
+        p += 0.5 * dd;
+      }
+    }
+  }
+}
+
+void Renderer::compose(std::uint64_t seed, ImageView out) noexcept {
+  const auto& o = scene_.optics;
+  SplitMix rng(seed ^ 0x636f6d70ull);
+  const bool noisy = o.shot_noise > 0 || o.read_noise > 0;
+  const float shot = float(o.shot_noise), read = float(o.read_noise);
+  const float gu = float(o.gradient_u), cu = float(w_ / 2.0);
+  for (int v = 0; v < h_; ++v) {
+    const float base = float(o.background + o.gradient_v * (v - h_ / 2.0) - o.black_level) + veil_;
+    const float gr = glow_a_ * glow_row_[std::size_t(v)], hr = halo_a_ * halo_row_[std::size_t(v)];
+    const float* light = light_.data() + std::size_t(v) * std::size_t(w_);
+    std::uint8_t* row = out.data + v * out.stride;
+    const float* n1 = noise_.data() + (rng.next() & (kNoiseTable - 1 - 2 * std::size_t(w_)));
+    const float* n2 = n1 + w_;
+    for (int u = 0; u < w_; ++u) {
+      float x = base + gu * (float(u) - cu) + light[u];
+      if (gr > 0 || hr > 0) x += gr * glow_col_[std::size_t(u)] + hr * halo_col_[std::size_t(u)];
+      if (noisy) x += std::sqrt(std::max(x, 0.0f) * shot) * n1[u] + read * n2[u];
+      x = std::clamp(x, 0.0f, 255.0f);
+      row[u] = std::uint8_t(x + 0.5f);
+    }
+  }
+}
+
+RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, ImageView out, GroundTruth& gt) noexcept {
+  if (out.width != w_ || out.height != h_ || !out.data || out.stride < w_ || gt.centre_v.size() != std::size_t(w_))
+    return RenderStatus::bad_image;
+  if (!w_T_e.matrix().allFinite() || geometry::check_rotation(w_T_e.linear()).orthonormality_error > 1e-6)
+    return RenderStatus::bad_pose;
+  gt.frame = frame;
+  gt.w_T_e = w_T_e;
+  gt.arc_on = gt.scrap_in_view = false;
+  for (auto& f : gt.features) f = FeaturePoint{};
+  gt.seam_point = FeaturePoint{};
+  std::fill(light_.begin(), light_.end(), 0.0f);
+  const std::uint64_t seed = mix(scene_.seed, frame);
+  speckle_seed_ = std::uint32_t(seed);
+
+  w_T_c_ = w_T_e * sensor_.e_T_c();
+  c_T_w_ = w_T_c_.inverse();
+  // The laser plane in the world: n_c . p_c + 1 = 0 with p_c = c_T_w p.
+  const Vec3 n_c = sensor_.plane().normal();
+  const double scale = 1.0 / n_c.norm();
+  plane_n_w_ = (c_T_w_.linear().transpose() * n_c) * scale;
+  plane_d_w_ = (n_c.dot(c_T_w_.translation()) + 1.0) * scale;
+  // Where the seam crosses the laser plane, nearest to the nominal view.
+  const Vec3 nominal = w_T_e * e_T_seam_.translation();
+  seam_s_ = find_crossing(path_.nearest(nominal));
+  const RenderStatus status = std::isnan(seam_s_) ? RenderStatus::no_seam_crossing : RenderStatus::ok;
+  if (status == RenderStatus::ok) {
+    gt.seam_s = seam_s_;
+    plane_slope_ = plane_n_w_.dot(path_.frame(seam_s_).tangent);
+    build_profile(scene_.joint, scene_.disturbances.scrap, seam_s_, profile_);
+    const auto& sc = scene_.disturbances.scrap;
+    gt.scrap_in_view = sc.enabled && seam_s_ >= sc.at && seam_s_ <= sc.at + sc.length;
+    sample_profile(profile_);
+    add_reflections(profile_);
+    ground_truth_line(gt);
+    for (std::size_t k = 0; k < kFeatureCount; ++k) fill_feature(profile_, Feature(k), gt.features[k]);
+    geometric_centre(gt);
+    gt.seam_feature = profile_.seam_feature;
+    gt.seam_point = gt.features[std::size_t(profile_.seam_feature)];
+    const std::span<const Sample> direct(samples_.data(), n_samples_);
+    if (scene_.optics.ghost_ratio > 0) draw_samples(direct, float(scene_.optics.ghost_ratio), float(scene_.optics.ghost_offset_px));
+    if (n_reflected_ > 0) draw_samples({reflected_.data(), n_reflected_}, 1.0f, 0.0f);
+    draw_samples(direct, 1.0f, 0.0f);
+  } else {
+    std::fill(gt.centre_v.begin(), gt.centre_v.end(), float(kNaN));
+    std::fill(gt.centre_intensity.begin(), gt.centre_intensity.end(), 0.0f);
+    std::fill(gt.crossings.begin(), gt.crossings.end(), std::uint8_t(0));
+  }
+  draw_disturbances(seed, gt);
+  compose(seed, out);
+  return status;
+}
+
+RenderStatus Renderer::render_frame(std::uint64_t k, ImageView out, GroundTruth& gt) noexcept {
+  const double t = double(k) / scene_.motion.fps;
+  const RenderStatus s = render(pose_at(t), k, out, gt);
+  gt.time = t;
+  return s;
+}
+
+}  // namespace seamtrack::sim

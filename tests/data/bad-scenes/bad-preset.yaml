@@ -1,0 +1,3 @@
+# error: {file}:3:18: optics.preset: 'photo': expected ideal or realistic
+joint: {type: flat}
+optics: {preset: photo}

@@ -1,0 +1,2 @@
+# error: {file}:2:1: joint: required key is missing
+seed: 3

@@ -1,0 +1,213 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "seamtrack/geometry/pose.hpp"
+#include "sim_test_util.hpp"
+
+using namespace seamtrack;
+using namespace seamtrack::sim;
+using geometry::Vec2;
+using geometry::Vec3;
+
+namespace {
+const char* kJoints[] = {
+    "{type: v_groove, included_angle_deg: 60, depth: 8}",
+    "{type: v_groove, included_angle_deg: 70, depth: 10, root_gap: 2, root_face: 1.5, mismatch: 0.8}",
+    "{type: butt, gap: 1.5, thickness: 6, mismatch: 0.5}",
+    "{type: lap, thickness: 3}",
+    "{type: fillet, included_angle_deg: 90}",
+    "{type: multi_pass, depth: 10, included_angle_deg: 60, beads: {count: 2, fill: 4, crown: 1}}",
+    "{type: flat}",
+    "{type: step, height: 6, width: 16}",
+};
+std::string scene(const std::string& joint, const std::string& extra = "") {
+  return "seed: 7\njoint: " + joint + "\n" + extra;
+}
+}  // namespace
+
+// On a clean frame the sub-pixel brightest position of each column is within 0.1 px
+// of the true centre line (away from corners, where a column sees two stripe legs).
+TEST(Renderer, CleanColumnPeaksMatchTheCentreLine) {
+  for (const char* joint : kJoints) {
+    Renderer r = test::renderer(scene(joint));
+    const auto f = test::render(r, r.pose_at(0));
+    ASSERT_EQ(f.status, RenderStatus::ok) << joint;
+    // Corners: feature points, and kinks of the centre line (bead junctions, scrap).
+    std::vector<double> corner_u;
+    for (const auto& p : f.gt.features)
+      if (p.defined) corner_u.push_back(p.pixel.x());
+    for (int u = 1; u + 1 < f.w; ++u) {
+      const auto& c = f.gt.centre_v;
+      const double d2 = c[std::size_t(u - 1)] - 2 * c[std::size_t(u)] + c[std::size_t(u + 1)];
+      if (!(std::abs(d2) < 0.3)) corner_u.push_back(u);
+    }
+    int checked = 0;
+    double worst = 0;
+    for (int u = 0; u < f.w; ++u) {
+      const float v = f.gt.centre_v[std::size_t(u)];
+      if (std::isnan(v) || f.gt.crossings[std::size_t(u)] != 1 || v < 8 || v > f.h - 9) continue;
+      if (std::any_of(corner_u.begin(), corner_u.end(), [&](double c) { return std::abs(c - u) < 8; })) continue;
+      // Neighbouring columns must be single crossings too (no corner within the blur).
+      if (u < 3 || u > f.w - 4 || f.gt.crossings[std::size_t(u - 3)] != 1 || f.gt.crossings[std::size_t(u + 3)] != 1) continue;
+      // Steep legs are drawn row-wise; a column fit does not apply to them.
+      if (std::abs(f.gt.centre_v[std::size_t(u + 1)] - f.gt.centre_v[std::size_t(u - 1)]) > 2) continue;
+      if (f.gt.centre_intensity[std::size_t(u)] < 30) continue;
+      const double err = std::abs(test::column_peak(f, u) - v);
+      worst = std::max(worst, err);
+      ++checked;
+    }
+    EXPECT_GT(checked, 300) << joint;
+    EXPECT_LT(worst, 0.1) << joint;
+  }
+}
+
+// Ground truth in mm projects onto the ground truth in pixels, and every feature
+// point lies on the laser plane (so triangulating its pixel gives it back).
+TEST(Renderer, ProjectedGroundTruthEqualsPixelGroundTruth) {
+  for (const char* joint : kJoints) {
+    Renderer r = test::renderer(scene(joint));
+    const auto f = test::render(r, r.pose_at(0.4));
+    ASSERT_EQ(f.status, RenderStatus::ok);
+    const auto& sensor = r.sensor();
+    int n = 0;
+    for (const auto& p : f.gt.features) {
+      if (!p.defined) continue;
+      ++n;
+      const auto from_camera = sensor.camera_to_pixel(p.camera);
+      const auto from_ee = sensor.end_effector_to_pixel(p.end_effector);
+      const auto from_world = sensor.end_effector_to_pixel(f.gt.w_T_e.inverse() * p.world);
+      ASSERT_TRUE(from_camera && from_ee && from_world);
+      EXPECT_LT((*from_camera - p.pixel).norm(), 1e-6) << joint;
+      EXPECT_LT((*from_ee - p.pixel).norm(), 1e-6) << joint;
+      EXPECT_LT((*from_world - p.pixel).norm(), 1e-6) << joint;
+      const auto back = sensor.pixel_to_world(p.pixel, f.gt.w_T_e);
+      ASSERT_TRUE(back);
+      EXPECT_LT((back.point - p.world).norm(), 1e-6) << joint;
+    }
+    EXPECT_GE(n, 1) << joint;
+    EXPECT_TRUE(f.gt.seam_point.defined) << joint;
+  }
+}
+
+// The centre line triangulates onto the workpiece: on the flat plate every column's
+// centre lies at world z = 0 and across the seam where the laser plane cuts it.
+TEST(Renderer, CentreLineTriangulatesOntoTheSurface) {
+  Renderer r = test::renderer(scene("{type: flat, half_width: 80}", "path: {start: [10, 20, 5]}\n"));
+  const auto pose = r.pose_on_seam(50) * geometry::pose_from_xyz_rpy({0, 0, 0}, {0.05, -0.04, 0.1});
+  const auto f = test::render(r, pose);
+  ASSERT_EQ(f.status, RenderStatus::ok);
+  int n = 0;
+  for (int u = 0; u < f.w; ++u) {
+    const float v = f.gt.centre_v[std::size_t(u)];
+    if (std::isnan(v)) continue;
+    const auto hit = r.sensor().pixel_to_world({u, v}, pose);
+    ASSERT_TRUE(hit);
+    EXPECT_NEAR(hit.point.z(), 5, 1e-4) << u;
+    ++n;
+  }
+  EXPECT_EQ(n, f.w);  // a plate fills the whole width
+}
+
+// The features stay on the workpiece whatever the pose: with the sensor shifted and
+// tilted, the V root is still the root (world y = 0, z = -depth).
+TEST(Renderer, ArbitraryPoseSeesTheSameSeam) {
+  Renderer r = test::renderer(scene(kJoints[0]));
+  for (const Vec3& off : {Vec3(0, 0, 0), Vec3(0, 3, 0), Vec3(0, -2, 4)}) {
+    const auto pose = r.pose_on_seam(60) * geometry::pose_from_xyz_rpy(off, {0.02, 0.03, -0.05});
+    const auto f = test::render(r, pose);
+    ASSERT_EQ(f.status, RenderStatus::ok);
+    const auto& root = f.gt.features[std::size_t(Feature::root)];
+    EXPECT_NEAR(root.world.y(), 0, 1e-9);
+    EXPECT_NEAR(root.world.z(), -8, 1e-9);
+    EXPECT_TRUE(root.on_stripe);
+  }
+  // A lateral offset moves the root in the image.
+  const auto a = test::render(r, r.pose_on_seam(60));
+  const auto b = test::render(r, r.pose_on_seam(60) * geometry::pose_from_xyz_rpy({0, 0, 2}, {0, 0, 0}));
+  EXPECT_GT((a.gt.seam_point.pixel - b.gt.seam_point.pixel).norm(), 10);
+}
+
+// Through a butt joint's gap the laser finds no surface: no stripe between the edges.
+TEST(Renderer, ButtGapIsDark) {
+  Renderer r = test::renderer(scene("{type: butt, gap: 2, thickness: 6}"));
+  const auto f = test::render(r, r.pose_at(0));
+  const auto& le = f.gt.features[std::size_t(Feature::left_edge)];
+  const auto& re = f.gt.features[std::size_t(Feature::right_edge)];
+  ASSERT_LT(le.pixel.x() + 10, re.pixel.x());
+  // Only the gap's walls, lit at grazing incidence, show there: a few grey levels at most.
+  for (int u = int(le.pixel.x()) + 4; u < int(re.pixel.x()) - 4; ++u) {
+    EXPECT_LT(f.gt.centre_intensity[std::size_t(u)], 10) << u;
+    int peak = 0;
+    for (int v = 0; v < f.h; ++v) peak = std::max(peak, f.at(u, v));
+    EXPECT_LT(peak, 10) << u;
+  }
+  EXPECT_FALSE(f.gt.features[std::size_t(Feature::root)].on_stripe);  // the gap's middle is air
+  EXPECT_TRUE(le.on_stripe);
+}
+
+// Occlusion: tilting the sensor about the seam until one groove wall hides the root
+// turns the root off the stripe, and the columns there lose their centre line.
+TEST(Renderer, GrooveWallsOccludeTheRoot) {
+  Renderer r = test::renderer(scene("{type: v_groove, included_angle_deg: 40, depth: 12}"));
+  const auto straight = test::render(r, r.pose_on_seam(60));
+  EXPECT_TRUE(straight.gt.features[std::size_t(Feature::root)].on_stripe);
+  // Roll the sensor 35 deg about the seam tangent: the camera looks across the groove.
+  const auto tilted = test::render(r, r.path().frame(60).pose() * geometry::pose_from_xyz_rpy({0, 0, 0}, {0.6, 0, 0}) *
+                                          r.path().frame(60).pose().inverse() * r.pose_on_seam(60));
+  ASSERT_EQ(tilted.status, RenderStatus::ok);
+  EXPECT_FALSE(tilted.gt.features[std::size_t(Feature::root)].on_stripe);
+}
+
+// A seed reproduces a frame bit for bit, with every disturbance on; another seed or
+// another frame index gives another frame.
+TEST(Renderer, SeedReproducesFramesBitForBit) {
+  const std::string noisy =
+      "optics: {preset: realistic}\n"
+      "disturbances: {arc: {}, spatter: {}, smoke: {}, reflection: {}, dirt: {patches_per_m: 40}, scrap: {at: 20}}\n";
+  Renderer a = test::renderer(scene(kJoints[5], noisy)), b = test::renderer(scene(kJoints[5], noisy));
+  const auto fa = test::render(a, a.pose_at(0.2), 5), fb = test::render(b, b.pose_at(0.2), 5);
+  EXPECT_EQ(fa.pixels, fb.pixels);
+  EXPECT_TRUE(fa.gt.arc_on);
+  const auto fc = test::render(a, a.pose_at(0.2), 6);
+  EXPECT_NE(fa.pixels, fc.pixels);
+  Renderer c = test::renderer("seed: 8\njoint: " + std::string(kJoints[5]) + "\n" + noisy);
+  EXPECT_NE(fa.pixels, test::render(c, c.pose_at(0.2), 5).pixels);
+  // And re-rendering with the same renderer gives the same frame again (no hidden state).
+  EXPECT_EQ(fa.pixels, test::render(a, a.pose_at(0.2), 5).pixels);
+}
+
+// Multi-pass: the geometric centre (32) of a symmetric groove lies on the seam's
+// centre plane, and its foot on the main vector between the edges.
+TEST(Renderer, MultiPassCentreIsTheGroovesMiddle) {
+  Renderer r = test::renderer(scene(kJoints[5]));
+  const auto f = test::render(r, r.pose_on_seam(60));
+  const auto& foot = f.gt.features[std::size_t(Feature::centre_foot)];
+  const auto& centre = f.gt.features[std::size_t(Feature::centre)];
+  ASSERT_TRUE(foot.defined && centre.defined);
+  EXPECT_EQ(f.gt.seam_feature, Feature::centre_foot);
+  const auto& le = f.gt.features[std::size_t(Feature::left_edge)];
+  const auto& re = f.gt.features[std::size_t(Feature::right_edge)];
+  // The foot is on the chord between the edges, near its middle.
+  const Vec3 chord = re.world - le.world;
+  const double t = (foot.world - le.world).dot(chord) / chord.squaredNorm();
+  EXPECT_NEAR(t, 0.5, 0.03);
+  EXPECT_LT((le.world + t * chord - foot.world).norm(), 0.01);
+  EXPECT_NEAR(foot.world.y(), 0, 0.3);
+  EXPECT_GT(centre.pixel.y(), foot.pixel.y());  // the groove lies below the main vector in this view
+}
+
+TEST(Renderer, RejectsBadPosesAndImages) {
+  Renderer r = test::renderer(scene(kJoints[0]));
+  auto gt = r.make_ground_truth();
+  std::vector<std::uint8_t> px(std::size_t(r.width()) * std::size_t(r.height()));
+  geometry::Pose bad = r.pose_at(0);
+  bad.matrix()(0, 0) = std::nan("");
+  EXPECT_EQ(r.render(bad, 0, {px.data(), r.width(), r.height(), r.width()}, gt), RenderStatus::bad_pose);
+  EXPECT_EQ(r.render(r.pose_at(0), 0, {px.data(), r.width() - 1, r.height(), r.width()}, gt), RenderStatus::bad_image);
+  // Far away from the workpiece the laser plane meets no seam within reach.
+  geometry::Pose away = r.pose_at(0);
+  away.linear() = geometry::pose_from_xyz_rpy({0, 0, 0}, {0, 0, M_PI / 2}).linear() * away.linear();
+  const auto status = r.render(away, 0, {px.data(), r.width(), r.height(), r.width()}, gt);
+  EXPECT_EQ(status, RenderStatus::no_seam_crossing);
+}

@@ -1,0 +1,66 @@
+// Scene files: the shipped scenes load; every bad scene fails with its exact message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "seamtrack/sim/scene.hpp"
+
+namespace fs = std::filesystem;
+using namespace seamtrack;
+
+TEST(BadScenes, EachFailsWithItsExactMessage) {
+  const fs::path dir = fs::path(SEAMTRACK_SOURCE_DIR) / "tests/data/bad-scenes";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    std::string first;
+    std::getline(in, first);
+    const std::string tag = "# error: ";
+    ASSERT_EQ(first.rfind(tag, 0), 0u) << entry.path() << " has no '# error:' line";
+    std::string expect = first.substr(tag.size());
+    const std::string file = entry.path().string();
+    if (auto pos = expect.find("{file}"); pos != std::string::npos) expect.replace(pos, 6, file);
+    try {
+      sim::load_scene(file);
+      ADD_FAILURE() << entry.path() << " loaded without error";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), expect) << entry.path();
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 20);
+}
+
+TEST(Scenes, EveryShippedSceneLoads) {
+  const fs::path dir = fs::path(SEAMTRACK_SOURCE_DIR) / "config/scenes";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(sim::load_scene(entry.path().string())) << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+
+TEST(Scenes, DefaultsAndUnits) {
+  const auto s = sim::parse_scene("joint: {type: v_groove, included_angle_deg: 90, gap_change_per_m: 2}\n"
+                                  "path: {heading_deg: 90, segments: [{arc: {radius: 200, angle_deg: -45}}]}\n",
+                                  "inline");
+  EXPECT_NEAR(s.joint.included_angle, M_PI / 2, 1e-12);
+  EXPECT_NEAR(s.joint.gap_rate, 0.002, 1e-12);
+  ASSERT_EQ(s.path.segments.size(), 1u);
+  EXPECT_NEAR(s.path.segments[0].length, 200 * M_PI / 4, 1e-9);
+  EXPECT_NEAR(s.path.segments[0].curvature, -1.0 / 200, 1e-12);
+  EXPECT_EQ(s.sensor.width, 768);  // the chapter sensor by default
+}
+
+TEST(Scenes, DirtPatchesFollowTheSeed) {
+  const std::string text = "joint: {type: v_groove}\ndisturbances: {dirt: {patches_per_m: 20}}\n";
+  const auto a = sim::parse_scene("seed: 4\n" + text, "a"), b = sim::parse_scene("seed: 4\n" + text, "b"),
+             c = sim::parse_scene("seed: 5\n" + text, "c");
+  ASSERT_EQ(a.disturbances.dirt.patches.size(), 8u);  // 20 per m over the default 400 mm
+  EXPECT_EQ(a.disturbances.dirt.patches[3].s0, b.disturbances.dirt.patches[3].s0);
+  EXPECT_NE(a.disturbances.dirt.patches[3].s0, c.disturbances.dirt.patches[3].s0);
+}
