@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "seamtrack/config/capture_config.hpp"
 #include "seamtrack/config/node.hpp"
 #include "seamtrack/config/sensor_config.hpp"
 #include "seamtrack/log/log.hpp"
@@ -15,6 +16,7 @@ struct Config {
   std::string source;               // file it was read from
   SensorConfig sensor = chapter_sensor();
   log::LogConfig log{};
+  CaptureConfig capture{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 

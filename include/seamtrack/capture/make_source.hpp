@@ -1,0 +1,14 @@
+// The frame source named by capture.source.
+#pragma once
+
+#include <memory>
+
+#include "seamtrack/capture/frame_source.hpp"
+#include "seamtrack/config/capture_config.hpp"
+
+namespace seamtrack::capture {
+
+// Not started. Throws DeviceError for a source that cannot be built here.
+std::unique_ptr<FrameSource> make_frame_source(const config::CaptureConfig& config);
+
+}  // namespace seamtrack::capture

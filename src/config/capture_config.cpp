@@ -1,0 +1,118 @@
+#include "seamtrack/config/capture_config.hpp"
+
+#include <array>
+#include <utility>
+
+namespace seamtrack::config {
+
+namespace {
+
+constexpr std::array<std::pair<PixelFormat, std::string_view>, 4> kPixelFormats{{
+    {PixelFormat::grey, "GREY"},
+    {PixelFormat::y10, "Y10"},
+    {PixelFormat::y16, "Y16"},
+    {PixelFormat::yuyv, "YUYV"},
+}};
+
+constexpr std::array<std::pair<SourceKind, std::string_view>, 3> kSources{{
+    {SourceKind::v4l2, "v4l2"},
+    {SourceKind::replay, "replay"},
+    {SourceKind::sim, "sim"},
+}};
+
+int int_in(const Node& n, int lo, int hi) {
+  const int v = n.as<int>();
+  if (v < lo || v > hi) n.fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+ReplayConfig parse_replay(const Node& node) {
+  node.expect_map().allow_only({"dir", "loop", "max_bytes"});
+  ReplayConfig r;
+  const Node dir = node.at("dir");
+  r.dir = dir.as<std::string>();
+  if (r.dir.empty()) dir.fail("must name a directory of PNG frames");
+  r.loop = node.get<bool>("loop", r.loop);
+  if (auto n = node.find("max_bytes")) {
+    const long v = n->as<long>();
+    if (v <= 0) n->fail("must be a positive number of bytes");
+    r.max_bytes = static_cast<std::uint64_t>(v);
+  }
+  return r;
+}
+
+}  // namespace
+
+std::string_view to_string(PixelFormat f) noexcept {
+  for (const auto& [k, name] : kPixelFormats)
+    if (k == f) return name;
+  return "?";
+}
+
+std::optional<PixelFormat> parse_pixel_format(std::string_view name) noexcept {
+  for (const auto& [k, n] : kPixelFormats)
+    if (n == name) return k;
+  return std::nullopt;
+}
+
+std::string_view to_string(SourceKind k) noexcept {
+  for (const auto& [s, name] : kSources)
+    if (s == k) return name;
+  return "?";
+}
+
+CaptureConfig default_capture(int sensor_width, int sensor_height) {
+  CaptureConfig c;
+  c.width = sensor_width;
+  c.height = sensor_height;
+  return c;
+}
+
+CaptureConfig parse_capture(const Node& node, int sensor_width, int sensor_height) {
+  node.expect_map().allow_only({"source", "device", "input", "width", "height", "fps",
+                                "pixel_format", "buffers", "exposure_us", "gain", "timeout_ms",
+                                "reopen_interval_ms", "replay"});
+  CaptureConfig c = default_capture(sensor_width, sensor_height);
+  if (auto n = node.find("source")) {
+    const auto name = n->as<std::string>();
+    bool found = false;
+    for (const auto& [k, s] : kSources) {
+      if (s == name) {
+        c.source = k;
+        found = true;
+      }
+    }
+    if (!found) n->fail("unknown source; expected v4l2, replay or sim");
+  }
+  if (auto n = node.find("device")) {
+    c.device = n->as<std::string>();
+    if (c.device.empty()) n->fail("must name a device node, e.g. /dev/video0");
+  }
+  if (auto n = node.find("input")) c.input = int_in(*n, -1, 255);
+  // The calibration holds at one image size only.
+  if (auto n = node.find("width")) {
+    if (int_in(*n, 1, 16384) != sensor_width)
+      n->fail("must equal the sensor's image width " + std::to_string(sensor_width));
+  }
+  if (auto n = node.find("height")) {
+    if (int_in(*n, 1, 16384) != sensor_height)
+      n->fail("must equal the sensor's image height " + std::to_string(sensor_height));
+  }
+  if (auto n = node.find("fps")) c.fps = n->number_in(0, 1000);
+  if (auto n = node.find("pixel_format")) {
+    const auto f = parse_pixel_format(n->as<std::string>());
+    if (!f) n->fail("unsupported pixel format; expected GREY, Y10, Y16 or YUYV");
+    c.pixel_format = *f;
+  }
+  if (auto n = node.find("buffers")) c.buffers = int_in(*n, kMinCaptureBuffers, kMaxCaptureBuffers);
+  if (auto n = node.find("exposure_us"); n && !n->is_null()) c.exposure_us = int_in(*n, 1, 10'000'000);
+  if (auto n = node.find("gain"); n && !n->is_null()) c.gain = int_in(*n, 0, 1'000'000);
+  if (auto n = node.find("timeout_ms")) c.timeout_ms = int_in(*n, 1, 60'000);
+  if (auto n = node.find("reopen_interval_ms")) c.reopen_interval_ms = int_in(*n, 1, 60'000);
+  if (auto n = node.find("replay")) c.replay = parse_replay(*n);
+  if (c.source == SourceKind::replay && c.replay.dir.empty())
+    node.fail("source replay needs replay: {dir: ...}");
+  return c;
+}
+
+}  // namespace seamtrack::config

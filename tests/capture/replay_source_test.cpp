@@ -1,0 +1,219 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <poll.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "seamtrack/capture/make_source.hpp"
+#include "seamtrack/capture/replay_source.hpp"
+#include "seamtrack/common/error.hpp"
+
+using namespace seamtrack;
+using capture::CaptureStatus;
+using std::chrono::milliseconds;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kW = 32, kH = 24;
+
+// A frame whose every pixel depends on its id, so a mix-up shows.
+cv::Mat pattern(int id) {
+  cv::Mat m(kH, kW, CV_8UC1);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) m.at<std::uint8_t>(y, x) = std::uint8_t((x * 7 + y * 13 + id * 31) & 0xff);
+  return m;
+}
+
+bool same(const capture::FrameView& v, const cv::Mat& m) {
+  for (int y = 0; y < v.height; ++y)
+    if (!std::equal(v.data + y * v.stride, v.data + y * v.stride + v.width, m.ptr<std::uint8_t>(y))) return false;
+  return true;
+}
+
+class Replay : public testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) / ("replay-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    cfg_ = config::default_capture(kW, kH);
+    cfg_.source = config::SourceKind::replay;
+    cfg_.replay.dir = dir_.string();
+    cfg_.fps = 0;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void write(const std::string& name, const cv::Mat& m) { ASSERT_TRUE(cv::imwrite((dir_ / name).string(), m)); }
+
+  fs::path dir_;
+  config::CaptureConfig cfg_;
+};
+
+}  // namespace
+
+TEST(NaturalOrder, NumbersCompareAsNumbers) {
+  std::vector<std::string> v = {"f10.png", "f2.png", "f1.png", "g.png", "f02.png", "f100.png"};
+  std::sort(v.begin(), v.end(), capture::natural_less);
+  EXPECT_EQ(v, (std::vector<std::string>{"f1.png", "f2.png", "f02.png", "f10.png", "f100.png", "g.png"}));
+  EXPECT_FALSE(capture::natural_less("a", "a"));
+}
+
+TEST_F(Replay, DeliversEveryFrameInNaturalOrderByteExact) {
+  // Written out of order; ids follow the natural order of the names.
+  write("frame10.png", pattern(2));
+  write("frame2.png", pattern(1));
+  write("frame1.png", pattern(0));
+  ASSERT_TRUE(cv::imwrite((dir_ / "other.pgm").string(), pattern(9)));  // not a png: ignored
+  auto src = capture::make_frame_source(cfg_);
+  src->start();
+  std::int64_t last_ts = -1;
+  for (int id = 0; id < 3; ++id) {
+    capture::FrameView v;
+    ASSERT_EQ(src->next(v, milliseconds(100)), CaptureStatus::ok) << id;
+    EXPECT_EQ(v.sequence, std::uint32_t(id));
+    EXPECT_EQ(v.width, kW);
+    EXPECT_EQ(v.height, kH);
+    EXPECT_TRUE(same(v, pattern(id))) << "frame " << id;
+    EXPECT_GT(v.timestamp_ns, last_ts);
+    last_ts = v.timestamp_ns;
+    EXPECT_TRUE(src->requeue(v.index));
+    EXPECT_FALSE(src->requeue(v.index)) << "a buffer can be given back once";
+  }
+  capture::FrameView v;
+  EXPECT_EQ(src->next(v, milliseconds(10)), CaptureStatus::end_of_stream);
+  EXPECT_EQ(src->stats().frames, 3u);
+  EXPECT_EQ(src->stats().dropped, 0u);
+}
+
+TEST_F(Replay, HoldingEveryBufferStallsLikeACamera) {
+  for (int i = 0; i < 6; ++i) write("f" + std::to_string(i) + ".png", pattern(i));
+  cfg_.buffers = 4;
+  capture::ReplaySource src(cfg_);
+  src.start();
+  std::vector<std::uint32_t> held;
+  for (int i = 0; i < 4; ++i) {
+    capture::FrameView v;
+    ASSERT_EQ(src.next(v, milliseconds(100)), CaptureStatus::ok);
+    EXPECT_EQ(src.frame_name(v.index), "f" + std::to_string(i) + ".png");
+    held.push_back(v.index);
+  }
+  capture::FrameView v;
+  EXPECT_EQ(src.dequeue(v), CaptureStatus::again);
+  EXPECT_EQ(src.next(v, milliseconds(1)), CaptureStatus::timeout);
+  EXPECT_EQ(src.stats().timeouts, 1u);
+  ASSERT_TRUE(src.requeue(held[2]));
+  ASSERT_EQ(src.next(v, milliseconds(100)), CaptureStatus::ok);
+  EXPECT_EQ(v.index, held[2]);
+  EXPECT_TRUE(same(v, pattern(4)));
+}
+
+TEST_F(Replay, LoopStartsAgain) {
+  write("a.png", pattern(0));
+  write("b.png", pattern(1));
+  cfg_.replay.loop = true;
+  capture::ReplaySource src(cfg_);
+  src.start();
+  for (int k = 0; k < 5; ++k) {
+    capture::FrameView v;
+    ASSERT_EQ(src.next(v, milliseconds(100)), CaptureStatus::ok);
+    EXPECT_EQ(v.sequence, std::uint32_t(k));
+    EXPECT_TRUE(same(v, pattern(k % 2))) << k;
+    src.requeue(v.index);
+  }
+}
+
+TEST_F(Replay, PacedSourceHasAPollableFd) {
+  write("a.png", pattern(0));
+  cfg_.fps = 200;
+  capture::ReplaySource src(cfg_);
+  src.start();
+  ASSERT_GE(src.fd(), 0);
+  pollfd p{src.fd(), POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 5000), 1);  // a tick arrives (no bound on when: machines are noisy)
+  capture::FrameView v;
+  EXPECT_EQ(src.dequeue(v), CaptureStatus::ok);
+  EXPECT_TRUE(same(v, pattern(0)));
+}
+
+TEST_F(Replay, SixteenBitFramesAreReducedToTheHighByte) {
+  cv::Mat m16(kH, kW, CV_16UC1);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) m16.at<std::uint16_t>(y, x) = std::uint16_t((x * 2000 + y * 37) & 0xffff);
+  write("deep.png", m16);
+  capture::ReplaySource src(cfg_);
+  src.start();
+  capture::FrameView v;
+  ASSERT_EQ(src.next(v, milliseconds(100)), CaptureStatus::ok);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x)
+      ASSERT_EQ(v.data[y * v.stride + x], m16.at<std::uint16_t>(y, x) >> 8) << x << "," << y;
+}
+
+TEST_F(Replay, ColourFramesBecomeGrey) {
+  cv::Mat c(kH, kW, CV_8UC3, cv::Scalar(200, 200, 200));
+  write("c.png", c);
+  capture::ReplaySource src(cfg_);
+  src.start();
+  capture::FrameView v;
+  ASSERT_EQ(src.next(v, milliseconds(100)), CaptureStatus::ok);
+  EXPECT_EQ(v.data[0], 200);
+}
+
+namespace {
+std::string start_error(capture::FrameSource& s) {
+  try {
+    s.start();
+  } catch (const DeviceError& e) {
+    return e.what();
+  }
+  return "started";
+}
+}  // namespace
+
+TEST_F(Replay, WrongSizeNamesTheFile) {
+  write("a.png", pattern(0));
+  write("b.png", cv::Mat(kH + 1, kW, CV_8UC1, cv::Scalar(0)));
+  capture::ReplaySource src(cfg_);
+  const std::string e = start_error(src);
+  EXPECT_NE(e.find("b.png: 32x25, the capture size is 32x24"), std::string::npos) << e;
+}
+
+TEST_F(Replay, EmptyOrMissingDirectoryIsRefused) {
+  capture::ReplaySource empty(cfg_);
+  EXPECT_NE(start_error(empty).find("no .png frames"), std::string::npos);
+  cfg_.replay.dir = (dir_ / "nope").string();
+  capture::ReplaySource missing(cfg_);
+  EXPECT_NE(start_error(missing).find("not a directory"), std::string::npos);
+}
+
+TEST_F(Replay, CorruptFileIsRefused) {
+  write("a.png", pattern(0));
+  std::FILE* f = std::fopen((dir_ / "b.png").c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs("not a png", f);
+  std::fclose(f);
+  capture::ReplaySource src(cfg_);
+  const std::string e = start_error(src);
+  EXPECT_NE(e.find("b.png: cannot be read as an image"), std::string::npos) << e;
+}
+
+TEST_F(Replay, MemoryLimitIsEnforced) {
+  write("a.png", pattern(0));
+  write("b.png", pattern(1));
+  cfg_.replay.max_bytes = kW * kH * 2 - 1;
+  capture::ReplaySource src(cfg_);
+  const std::string e = start_error(src);
+  EXPECT_NE(e.find("more than replay.max_bytes"), std::string::npos) << e;
+}
+
+TEST(MakeSource, SimulatorIsNotFaked) {
+  config::CaptureConfig c = config::default_capture(32, 24);
+  c.source = config::SourceKind::sim;
+  EXPECT_THROW(capture::make_frame_source(c), DeviceError);
+}
