@@ -48,12 +48,14 @@ if [ "$st" -eq 124 ] || [ "$st" -eq 137 ]; then
   exit 124
 fi
 # isa-debug-exit: status = (guest rc << 1) | 1. Anything else: the guest never reported.
-if [ $((st & 1)) -eq 1 ]; then
+# qemu's own failures (bad option, missing kernel) exit 1 too, which reads as guest
+# rc 0: believe it only if the guest printed its VMTEST_RC line.
+if [ $((st & 1)) -eq 1 ] && { [ "${VM_SHELL:-0}" = 1 ] || grep -q "VMTEST_RC=" "$OUT/console.log"; }; then
   rc=$((st >> 1))
   echo "boot: guest rc=$rc, wall ${wall} s" >&2
   exit "$rc"
 fi
-reason="qemu exited $st without a guest status"
+reason="qemu exited $st without a guest status (QEMU could not run the guest?)"
 grep -q "Kernel panic" "$OUT/console.log" 2>/dev/null && reason="guest kernel PANIC: $(grep -m1 'Kernel panic' "$OUT/console.log")"
 echo "boot: $reason (console: $OUT/console.log)" >&2
 exit 98

@@ -36,6 +36,12 @@ if ! bash "$HERE/setup.sh" >"$BUILD_DIR/vmtest-setup.log" 2>&1; then
   exit 2
 fi
 
+if ! qemu-system-x86_64 --version >/dev/null 2>&1; then
+  echo "FAIL run: QEMU CANNOT RUN ON THIS MACHINE (qemu-system-x86_64 --version failed); guest tests did not run"
+  echo "0 passed, ${#tests[@]} failed"
+  exit 2
+fi
+
 rm -rf "$OUT"; mkdir -p "$OUT"
 {
   printf 'BUILD_DIR=%q\n' "$BUILD_DIR"
@@ -45,8 +51,10 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 } > "$OUT/env"
 
 echo "run: booting the guest for ${#tests[@]} test(s): ${tests[*]}"
-bash "$HERE/boot.sh" "$HERE/guest-run.sh" "$OUT"
+bash "$HERE/boot.sh" "$HERE/guest-run.sh" "$OUT" 2>"$OUT/boot.log"
 vm_rc=$?
+boot_msg=$(tail -n 1 "$OUT/boot.log" 2>/dev/null)
+echo "run: ${boot_msg#boot: }"
 
 passed=0; failed=0
 if [ -f "$OUT/results" ]; then
@@ -66,14 +74,14 @@ fi
 for name in "${tests[@]}"; do
   if ! grep -q "^\(PASS\|FAIL\) $name " "$OUT/results" 2>/dev/null; then
     case $vm_rc in
-      124) why="guest hung" ;; 98) why="guest panicked or died" ;; *) why="guest ended early (rc $vm_rc)" ;;
+      124) why="guest HUNG" ;; 98) why="guest PANICKED or died" ;; *) why="guest ended early (rc $vm_rc)" ;;
     esac
     echo "FAIL $name (did not finish: $why; console: $OUT/console.log)"
     failed=$((failed + 1))
   fi
 done
 if [ $vm_rc -ne 0 ] || ! grep -q '^DONE$' "$OUT/results" 2>/dev/null; then
-  echo "FAIL guest: the guest run did not complete (boot rc $vm_rc); last console lines:"
+  echo "FAIL guest: the guest run did not complete: ${boot_msg#boot: }; last console lines:"
   tail -n 15 "$OUT/console.log" 2>/dev/null | sed 's/^/    | /'
   failed=$((failed + 1))
 fi
