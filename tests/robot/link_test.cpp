@@ -1,0 +1,255 @@
+// End to end over real kernel paths: UDP and TCP on loopback, BSC on a pty with
+// termios applied, the CAN mapping over a SEQPACKET socket pair (no vcan here;
+// the raw SocketCAN path runs in the QEMU guest: vmtest-can).
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <termios.h>
+
+#include <cmath>
+#include <map>
+
+#include "seamtrack/common/error.hpp"
+#include "sim_harness.hpp"
+
+using namespace seamtrack::robot;
+using namespace seamtrack::robot::testing;
+
+namespace {
+
+class PerTransport : public ::testing::TestWithParam<Transport> {};
+
+Move tagged_move(int i) {
+  // Every move has its own dX (in um), so the controller's log says which ran.
+  Move m;
+  m.d[0] = (i + 1) * 0.001;
+  m.d[1] = -0.002;
+  m.speed_mm_s = 200;
+  return m;
+}
+int tag_of(const Move& m) { return int(std::lround(m.d[0] * 1000)) - 1; }
+
+}  // namespace
+
+TEST_P(PerTransport, MovesStatusPositionHold) {
+  sim::SimOptions so;
+  so.model.reject_while_running = true;  // the notes' assumption: exercises the 0x2010 policy
+  sim::Simulator sim(so);
+  RobotClient client(connect(sim, GetParam()), fast_options(GetParam()));
+  sim.start();
+
+  std::map<std::uint32_t, Result> results;
+  auto collect = [&] {
+    Result r;
+    while (client.poll_result(r)) results[r.handle] = r;
+  };
+  constexpr int kMoves = 20;
+  std::vector<std::uint32_t> handles;
+  for (int i = 0; i < kMoves; ++i) handles.push_back(client.submit_move(tagged_move(i), Clock::now()));
+  ASSERT_TRUE(pump(client, [&] { collect(); return results.size() == kMoves; }));
+  for (auto h : handles)
+    EXPECT_EQ(results[h].outcome, Outcome::ok) << to_string(results[h].outcome) << " " << to_string(results[h].code);
+
+  // Settle, then the reported position is the sum of the increments (through the lag).
+  std::uint32_t st = 0, pos = 0;
+  pump(client, [] { return false; }, std::chrono::milliseconds(300));
+  collect();
+  st = client.read_status(Clock::now());
+  pos = client.read_position(Clock::now());
+  ASSERT_TRUE(pump(client, [&] { collect(); return results.count(st) && results.count(pos); }));
+  EXPECT_TRUE(results[st].ok());
+  EXPECT_TRUE(results[st].status.servo_on());
+  EXPECT_FALSE(results[st].status.running());
+  const double want_x = kMoves * (kMoves + 1) / 2 * 0.001;
+  EXPECT_NEAR(results[pos].position.p[0], want_x, 0.002);
+  EXPECT_NEAR(results[pos].position.p[1], -0.002 * kMoves, 0.002);
+
+  // Hold: a move is then rejected with a named code, not executed.
+  const auto h = client.hold(true, Clock::now());
+  const auto m = client.submit_move(tagged_move(100), Clock::now());
+  ASSERT_TRUE(pump(client, [&] { collect(); return results.count(h) && results.count(m); }));
+  EXPECT_TRUE(results[h].ok());
+  EXPECT_EQ(results[m].outcome, Outcome::rejected);
+  EXPECT_EQ(results[m].code, ControllerCode::hold_command);
+  EXPECT_EQ(client.link_state(), LinkState::up);
+  sim.stop();
+  EXPECT_EQ(sim.executed().size(), std::size_t(kMoves));
+  EXPECT_TRUE(sim.held());
+}
+
+TEST_P(PerTransport, LossAndCorruptionNeverDoubleOrSilentlyLoseAMove) {
+  sim::SimOptions so;
+  so.model.reject_while_running = false;
+  so.faults.seed = 20240611;
+  so.faults.drop = 0.10;
+  so.faults.corrupt = 0.05;
+  so.faults.duplicate = 0.05;
+  so.faults.reorder = 0.05;
+  so.faults.busy = 0.05;
+  so.faults.delay = 0.05;
+  so.faults.delay_max = std::chrono::milliseconds(60);  // some answers arrive after the timeout
+  sim::Simulator sim(so);
+  RobotClient client(connect(sim, GetParam()), fast_options(GetParam()));
+  sim.start();
+
+  constexpr int kMoves = 80;
+  std::map<std::uint32_t, int> tag_of_handle;
+  std::map<int, Result> by_tag;
+  for (int i = 0; i < kMoves; ++i) {
+    const auto h = client.submit_move(tagged_move(i), Clock::now());
+    ASSERT_NE(h, 0u);
+    tag_of_handle[h] = i;
+  }
+  ASSERT_TRUE(pump(client, [&] {
+    Result r;
+    while (client.poll_result(r)) by_tag[tag_of_handle.at(r.handle)] = r;
+    return by_tag.size() == kMoves;
+  }, std::chrono::seconds(20))) << by_tag.size() << " results, pending " << client.pending() << ", link "
+                                << to_string(client.link_state()) << " sent " << client.counters().sent;
+  sim.stop();
+
+  std::map<int, int> runs;
+  for (const Move& m : sim.executed()) ++runs[tag_of(m)];
+  int acked = 0;
+  for (int i = 0; i < kMoves; ++i) {
+    const Result& r = by_tag.at(i);  // every move has an answer: nothing lost silently
+    EXPECT_LE(runs[i], 1) << "move " << i << " executed twice";
+    if (r.ok()) {
+      ++acked;
+      EXPECT_EQ(runs[i], 1) << "move " << i << " acknowledged but not executed";
+    } else if (r.outcome == Outcome::rejected) {
+      EXPECT_EQ(runs[i], 0) << "move " << i << " rejected but executed";
+    }
+  }
+  const auto st = sim.stats();
+  EXPECT_GT(st.dropped + st.corrupted, 0u);  // the faults really happened
+  // Most moves still get through: the retry policy works, not just the safety net.
+  // TCP cannot resend a move whose answer was lost, so it reports more unknowns.
+  EXPECT_GE(acked, GetParam() == Transport::tcp ? kMoves * 3 / 5 : kMoves * 9 / 10) << "acked " << acked;
+  std::printf("[ %s ] %d/%d acked, sim dropped %llu corrupted %llu dup-suppressed %llu, client retx %llu busy %llu\n",
+              name(GetParam()), acked, kMoves, static_cast<unsigned long long>(st.dropped),
+              static_cast<unsigned long long>(st.corrupted), static_cast<unsigned long long>(st.duplicates_suppressed),
+              static_cast<unsigned long long>(client.counters().retransmissions),
+              static_cast<unsigned long long>(client.counters().busy_retries));
+}
+
+TEST_P(PerTransport, DeadLinkGoesDownFailsMovesAndHoldsOnRecovery) {
+  sim::SimOptions so;
+  so.model.reject_while_running = false;
+  so.faults.link_down_after = std::chrono::milliseconds(300);
+  so.faults.link_down_for = std::chrono::milliseconds(1200);
+  sim::Simulator sim(so);
+  ClientOptions o = fast_options(GetParam());
+  o.link_timeout = std::chrono::milliseconds(400);
+  o.timeout = GetParam() == Transport::serial ? std::chrono::milliseconds(300) : std::chrono::milliseconds(40);
+  o.retries = 1;
+  o.probe_interval = std::chrono::milliseconds(50);
+  RobotClient client(connect(sim, GetParam()), o);
+  sim.start();
+
+  // Moves every 20 ms, like a servo loop, until the link has gone and come back.
+  int submitted = 0, link_down_results = 0, failed = 0;
+  TimePoint next_move = Clock::now();
+  bool was_down = false;
+  TimePoint last_answer_before{}, down_at{};
+  const bool recovered = pump(client, [&] {
+    Result r;
+    while (client.poll_result(r)) {
+      if (r.outcome == Outcome::link_down) ++link_down_results;
+      if (!r.ok()) ++failed;
+    }
+    if (Clock::now() >= next_move && submitted < 200) {
+      client.submit_move(tagged_move(submitted++), Clock::now());
+      next_move += std::chrono::milliseconds(20);
+    }
+    if (client.link_state() == LinkState::down && !was_down) {
+      was_down = true;
+      last_answer_before = client.last_answer();
+      down_at = client.link_down_since();
+    }
+    return was_down && client.link_state() == LinkState::up;
+  }, std::chrono::seconds(15));
+  ASSERT_TRUE(was_down);
+  ASSERT_TRUE(recovered);
+  EXPECT_EQ(client.link_reason(), LinkReason::recovered_held);
+  EXPECT_GT(link_down_results, 0);  // moves during the outage fail at once, never run late
+  // Down within the configured time after the last answer: link_timeout counted from
+  // the first unanswered request (at most one move period later), plus a generous
+  // allowance for a loaded or sanitised CI machine waking the loop late.
+  EXPECT_GE(down_at - last_answer_before, o.link_timeout);
+  EXPECT_LE(down_at - last_answer_before, o.link_timeout + std::chrono::milliseconds(20 + 500));
+  EXPECT_TRUE(sim.held());  // the first command after recovery was HOLD ON
+  sim.stop();
+  EXPECT_LT(sim.executed().size(), std::size_t(submitted));
+  EXPECT_EQ(client.counters().holds_sent, 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robot, PerTransport,
+                         ::testing::Values(Transport::udp, Transport::tcp, Transport::serial, Transport::can),
+                         [](const auto& p) { return std::string(name(p.param)); });
+
+TEST(Serial, TermiosSettings) {
+  // The flags as built: 9600 8E1 by default, raw, no flow control.
+  SerialSettings s;
+  s.device = "test";
+  termios base{};
+  termios t = make_termios(base, s);
+  EXPECT_EQ(::cfgetospeed(&t), speed_t(B9600));
+  EXPECT_EQ(t.c_cflag & CSIZE, tcflag_t(CS8));
+  EXPECT_TRUE(t.c_cflag & PARENB);
+  EXPECT_FALSE(t.c_cflag & PARODD);
+  EXPECT_FALSE(t.c_cflag & CSTOPB);
+  EXPECT_FALSE(t.c_lflag & ICANON);
+  EXPECT_FALSE(t.c_iflag & IXON);
+  s.parity = 'O';
+  s.stop_bits = 2;
+  s.data_bits = 7;
+  s.baud = 19200;
+  t = make_termios(base, s);
+  EXPECT_TRUE(t.c_cflag & PARODD);
+  EXPECT_TRUE(t.c_cflag & CSTOPB);
+  EXPECT_EQ(t.c_cflag & CSIZE, tcflag_t(CS7));
+  EXPECT_EQ(::cfgetispeed(&t), speed_t(B19200));
+  s.baud = 12345;
+  EXPECT_THROW(make_termios(base, s), seamtrack::DeviceError);
+  s.baud = 9600;
+  s.parity = 'X';
+  EXPECT_THROW(make_termios(base, s), seamtrack::DeviceError);
+
+  // Applied to a real pty: the kernel keeps the speed and raw mode.
+  sim::Simulator sim({});
+  const std::string path = sim.open_serial_pty();
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+  ASSERT_GE(fd, 0);
+  s = SerialSettings{};
+  s.device = path;
+  s.baud = 19200;
+  configure_tty(fd, s);
+  ASSERT_EQ(::tcgetattr(fd, &t), 0);
+  EXPECT_EQ(::cfgetospeed(&t), speed_t(B19200));
+  EXPECT_FALSE(t.c_lflag & ICANON);
+  ::close(fd);
+}
+
+TEST(Can, GatewayWatchdogHoldsWhenTheHostFallsSilent) {
+  sim::SimOptions so;
+  so.gateway_watchdog = std::chrono::milliseconds(150);
+  sim::Simulator sim(so);
+  RobotClient client(connect(sim, Transport::can), fast_options(Transport::can));
+  sim.start();
+  const auto h = client.read_status(Clock::now());
+  bool got = false;
+  ASSERT_TRUE(pump(client, [&] {
+    Result r;
+    while (client.poll_result(r)) got = got || (r.handle == h && r.ok());
+    return got;
+  }));
+  EXPECT_FALSE(sim.held());
+  // The host stops (no heartbeats). The gateway must hold on its own.
+  const TimePoint silent = Clock::now();
+  while (!sim.held() && Clock::now() - silent < std::chrono::seconds(5))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_TRUE(sim.held());
+  EXPECT_EQ(sim.stats().watchdog_holds, 1u);
+  sim.stop();
+}
