@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "seamtrack/config/node.hpp"
+#include "seamtrack/config/robot_config.hpp"
 #include "seamtrack/config/sensor_config.hpp"
 #include "seamtrack/log/log.hpp"
 
@@ -15,6 +16,7 @@ struct Config {
   std::string source;               // file it was read from
   SensorConfig sensor = chapter_sensor();
   log::LogConfig log{};
+  RobotConfig robot{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 
