@@ -29,10 +29,11 @@ Config parse_config(const Node& root) {
   Config c;
   c.source = root.file();
   if (root.is_null()) return c;  // an empty file: every default
-  root.expect_map().allow_only({"sensor", "log"});
+  root.expect_map().allow_only({"sensor", "log", "vision"});
   if (auto n = root.find("sensor")) c.sensor = parse_sensor(*n, c.notes);
   else c.notes.push_back(c.source + ": no sensor section; using the chapter's §6.3 sensor");
   if (auto n = root.find("log")) c.log = parse_log(*n);
+  if (auto n = root.find("vision")) c.vision = parse_vision(*n);
   return c;
 }
 

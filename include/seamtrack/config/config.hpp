@@ -7,6 +7,7 @@
 
 #include "seamtrack/config/node.hpp"
 #include "seamtrack/config/sensor_config.hpp"
+#include "seamtrack/config/vision_config.hpp"
 #include "seamtrack/log/log.hpp"
 
 namespace seamtrack::config {
@@ -15,6 +16,7 @@ struct Config {
   std::string source;               // file it was read from
   SensorConfig sensor = chapter_sensor();
   log::LogConfig log{};
+  VisionConfig vision{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 

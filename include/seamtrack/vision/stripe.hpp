@@ -1,0 +1,38 @@
+// Stripe centre per column (§5.1.2 plus sub-pixel): main peak by area above
+// the adaptive threshold, Gaussian smoothing around it, grey-level centroid,
+// the binary stripe's upper and lower edges (§4.2), then the neighbour
+// criterion and linear interpolation of short gaps.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "seamtrack/vision/result.hpp"
+
+namespace seamtrack::vision {
+
+struct ColumnPeak {
+  bool found = false;
+  bool too_wide = false;  // the main peak is wider than max_width (glare)
+  float centre = 0;       // centroid, in window rows
+  float upper = 0, lower = 0;  // threshold crossings of the smoothed profile
+  float amplitude = 0;    // smoothed peak minus background
+  int width = 0;          // pixels above the threshold in the main peak
+};
+
+// Normalised Gaussian taps, radius ceil(3 sigma) (at most 15): returns the radius.
+int gaussian_kernel(double sigma, std::span<float> taps) noexcept;
+
+// One column profile (rows of the search window). scratch holds at least col.size() floats.
+ColumnPeak find_column_peak(std::span<const std::uint8_t> col, float threshold, float background,
+                            float centroid_level, int max_width, std::span<const float> taps, int radius,
+                            std::span<float> scratch) noexcept;
+
+// Rejects measured points that disagree with the median of their measured
+// neighbours (within `window` columns each side) by more than max_jump.
+void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept;
+
+// Fills gaps of at most max_gap columns between measured points linearly.
+void interpolate_gaps(CentreLine& line, int max_gap) noexcept;
+
+}  // namespace seamtrack::vision

@@ -1,0 +1,776 @@
+#include "seamtrack/vision/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/core/mat.hpp>
+
+#include "seamtrack/common/error.hpp"
+#include "seamtrack/vision/features.hpp"
+#include "seamtrack/vision/stripe.hpp"
+
+namespace seamtrack::vision {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+namespace {
+constexpr int kLevels = 26;  // grey levels of 10 (21): 0..25
+constexpr std::size_t kMaxCandidates = 64;
+inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
+}  // namespace
+
+struct Pipeline::Corner {
+  double u = 0;                  // coarse position along u (the split between segments)
+  Vec2 uv = Vec2::Zero();        // coarse, then refined
+  double confidence = 0;
+  bool refined = false;
+};
+
+ImageView view_of(const cv::Mat& m) noexcept {
+  if (m.empty() || m.type() != CV_8UC1 || m.dims != 2) return {};
+  return {m.ptr<std::uint8_t>(0), m.cols, m.rows, m.step[0]};
+}
+
+Pipeline::Pipeline(const config::VisionConfig& vision, const config::SensorConfig& sensor)
+    : cfg_(vision), sensor_(sensor.model()), width_(sensor.width), height_(sensor.height) {
+  if (cfg_.method == VisionMethod::geometric_centre &&
+      !(cfg_.joint == JointType::v_groove || cfg_.joint == JointType::multi_pass))
+    throw Error("vision: the geometric-centre method (§5) handles v-groove and multi-pass joints only, not " +
+                std::string(config::to_string(cfg_.joint)));
+  if (cfg_.method == VisionMethod::second_difference && cfg_.joint == JointType::multi_pass)
+    throw Error("vision: multi-pass joints need the geometric-centre method (§5.2): use it or auto");
+  const auto w = uz(width_), h = uz(height_);
+  prev_.assign(w * h, 0);
+  roi_lo_.assign(w, 0);
+  roi_hi_.assign(w, 0);
+  row_profile_.assign(h, 0);
+  const std::size_t bands = w / uz(cfg_.preprocess.band_width) + 1;
+  band_threshold_.assign(bands, 0);
+  histogram_.assign(bands * kLevels, 0);
+  column_.assign(h, 0);
+  smooth_.assign(h, 0);
+  radius_ = gaussian_kernel(cfg_.preprocess.smooth_sigma, taps_);
+  for (auto* v : {&px_, &py_, &mx_, &my_, &hx_, &hy_, &fy_, &dev_, &d2_, &tx_, &ty_, &work_}) v->assign(w, 0);
+  cols_.assign(w, 0);
+  turning_.assign(kMaxCandidates, 0);
+  mask_.assign(w, 0);
+  candidates_.assign(kMaxCandidates, {});
+  // Hough q range: deviations after the Hotelling transform stay within the image diagonal.
+  const double diag = std::hypot(width_, height_);
+  hough_.assign(uz(cfg_.features.hough_slope_steps) *
+                    uz(hough_q_bins(-diag / 2, diag / 2, cfg_.features.hough_slope_max, diag / 2,
+                                    cfg_.features.hough_bin_px)),
+                0);
+  use_min_ = cfg_.preprocess.temporal_min;
+}
+
+FrameResult Pipeline::make_result() const {
+  FrameResult r;
+  r.centre.resize(width_);
+  return r;
+}
+
+void Pipeline::reset() noexcept {
+  prev_y0_ = 0, prev_y1_ = -1;
+  roi_valid_ = false;
+  track_valid_ = false;
+  rejections_ = 0;
+}
+
+std::uint8_t Pipeline::pixel(const ImageView& f, int row, int col) const noexcept {
+  const std::uint8_t g = f.at(row, col);
+  if (!use_min_ || row < prev_y0_ || row > prev_y1_) return g;
+  return std::min(g, prev_[uz(row) * uz(width_) + uz(col)]);
+}
+
+void Pipeline::process(const cv::Mat& frame, FrameResult& out) noexcept { process(view_of(frame), out); }
+
+void Pipeline::process(const ImageView& f, FrameResult& out) noexcept {
+  const auto t0 = std::chrono::steady_clock::now();
+  out.feature_count = 0;
+  out.gate_jump_px = 0;
+  out.roi_used = out.roi_fallback = false;
+  if (!f.data || f.width != width_ || f.height != height_ || f.stride < uz(f.width) ||
+      out.centre.state.size() != uz(width_)) {
+    out.status = Status::bad_frame;
+    out.reason = !f.data ? "not an 8-bit single-channel image"
+                         : (out.centre.state.size() != uz(width_) ? "result not made by this pipeline"
+                                                                  : "image size differs from the configured sensor");
+    out.has_main_line = false;
+    out.time_us = 0;
+    return;
+  }
+  const bool roi = cfg_.roi.enabled && roi_valid_;
+  run(f, roi, out);
+  if (roi && (out.status == Status::no_stripe || out.status == Status::no_features)) {
+    run(f, false, out);  // the ROI lost the stripe: search the whole frame
+    out.roi_fallback = true;
+  }
+  out.roi_used = roi;
+  if (out.status == Status::ok) gate(out);
+  update_roi(out);
+  remember_frame(f);
+  out.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Pipeline::run(const ImageView& f, bool use_roi, FrameResult& out) noexcept {
+  out.status = Status::ok;
+  out.reason = "";
+  out.feature_count = 0;
+  out.has_main_line = false;
+  out.gap_mm = out.mismatch_mm = out.area_mm2 = kNaN;
+  out.joint = cfg_.joint;
+  if (!preprocess(f, use_roi, out)) return;
+  if (!extract_centre(f, use_roi, out)) return;
+  VisionMethod m = cfg_.method;
+  if (m == VisionMethod::automatic)
+    m = cfg_.joint == JointType::multi_pass ? VisionMethod::geometric_centre : VisionMethod::second_difference;
+  out.method = m;
+  if (features(f, m, out)) return;
+  // auto: a V-groove the corner method could not read may still have a clear groove area.
+  if (cfg_.method == VisionMethod::automatic && cfg_.joint == JointType::v_groove &&
+      m == VisionMethod::second_difference) {
+    const Status s = out.status;
+    const char* r = out.reason;
+    out.status = Status::ok;
+    out.method = VisionMethod::geometric_centre;
+    if (features(f, VisionMethod::geometric_centre, out)) return;
+    out.status = s, out.reason = r, out.method = m;
+  }
+}
+
+// §4.1: background (18), target area (19), seam area (31) and the band thresholds (21)-(22).
+bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) noexcept {
+  const auto& pc = cfg_.preprocess;
+  const int step = pc.grid_step, off = step / 2;
+  const int x0 = use_roi ? roi_x0_ : 0, x1 = use_roi ? roi_x1_ : width_ - 1;
+  const int y0 = use_roi ? roi_y0_ : 0, y1 = use_roi ? roi_y1_ : height_ - 1;
+  const int gx0 = x0 + (off - x0 % step + step) % step;  // first grid column >= x0
+  // (18): mean grey on the horizontal and vertical grid lines.
+  double sum = 0;
+  long count = 0;
+  for (int r = y0; r <= y1; ++r) {
+    if (r % step == off) {
+      for (int c = x0; c <= x1; ++c) sum += pixel(f, r, c);
+      count += x1 - x0 + 1;
+    } else {
+      for (int c = gx0; c <= x1; c += step) sum += pixel(f, r, c), ++count;
+    }
+  }
+  if (count == 0) {
+    out.status = Status::no_stripe, out.reason = "empty search area";
+    return false;
+  }
+  background_ = sum / static_cast<double>(count);
+  out.background = background_;
+  // (19): extent of grid pixels brighter than B + T1; row intensity for (31).
+  const double hit = background_ + pc.t1;
+  int hx0 = width_, hx1 = -1, hy0 = height_, hy1 = -1;
+  for (int r = y0; r <= y1; ++r) {
+    double row_sum = 0;
+    const bool full_row = r % step == off;
+    for (int c = full_row ? x0 : gx0; c <= x1; c += full_row ? 1 : step) {
+      const double g = pixel(f, r, c);
+      if (g > hit) {
+        hx0 = std::min(hx0, c), hx1 = std::max(hx1, c), hy0 = std::min(hy0, r), hy1 = std::max(hy1, r);
+        if (!full_row || (c - gx0) % step == 0) row_sum += g - hit;
+      }
+    }
+    row_profile_[uz(r)] = row_sum;
+  }
+  if (hx1 < 0) {
+    out.status = Status::no_stripe, out.reason = "nothing brighter than background + T1";
+    return false;
+  }
+  box_x0_ = std::max(x0, hx0 - step), box_x1_ = std::min(x1, hx1 + step);
+  box_y0_ = std::max(y0, hy0 - pc.margin_px), box_y1_ = std::min(y1, hy1 + pc.margin_px);
+  if (pc.seam_area) {
+    // (31): the main peak of row intensity is near the stripe's main vector.
+    int yp = y0;
+    double best = -1;
+    for (int r = y0; r <= y1; ++r) {
+      const double s = row_profile_[uz(r)] + (r > y0 ? row_profile_[uz(r - 1)] : 0) +
+                       (r < y1 ? row_profile_[uz(r + 1)] : 0);
+      if (s > best) best = s, yp = r;
+    }
+    box_y0_ = std::max(box_y0_, yp - pc.groove_height_px - pc.margin_px);
+    box_y1_ = std::min(box_y1_, yp + pc.groove_height_px + pc.margin_px);
+  }
+  out.search_x0 = box_x0_, out.search_x1 = box_x1_, out.search_y0 = box_y0_, out.search_y1 = box_y1_;
+  // (21)-(22): per band of columns, 26-level histogram of the sampled columns in the
+  // target area; T2 is the highest level reached by S1 pixels (cumulated from the
+  // top) or by S2 pixels in one level.
+  const int bw = pc.band_width;
+  const int b0 = box_x0_ / bw, b1 = box_x1_ / bw;
+  std::fill(histogram_.begin() + b0 * kLevels, histogram_.begin() + (b1 + 1) * kLevels, 0);
+  const int sample = std::max(1, std::min(step, bw / 2));  // at least two sampled columns per band
+  const int sx0 = box_x0_ + (off - box_x0_ % sample + sample) % sample;
+  for (int r = box_y0_; r <= box_y1_; ++r)
+    for (int c = sx0; c <= box_x1_; c += sample) ++histogram_[uz((c / bw) * kLevels + pixel(f, r, c) / 10)];
+  for (int b = b0; b <= b1; ++b) {
+    const std::int32_t* hb = histogram_.data() + b * kLevels;
+    const int cols = std::max(1, std::min((b + 1) * bw - 1, box_x1_) - std::max(b * bw, box_x0_) + 1);
+    const double sampled = std::max(1.0, static_cast<double>(cols) / sample);
+    const double s1 = pc.s1_per_column * sampled, s2 = pc.s2_per_column * sampled;
+    int k = kLevels - 1, top = 0;
+    double cum = 0;
+    for (; k > 0; --k) {
+      if (hb[k] > 0 && top == 0) top = k;
+      cum += hb[k];
+      if (cum > s1 || hb[k] > s2) break;
+    }
+    // Never above half-way between background and the band's brightest level, so a
+    // dimmer part of the stripe in the band still passes.
+    const double t2 = std::min(10.0 * k, background_ + 0.5 * (10.0 * top + 5 - background_));
+    band_threshold_[uz(b)] = static_cast<float>(std::max(t2, hit));
+  }
+  return true;
+}
+
+// §5.1.2 per column, plus the sub-pixel centre and the §4.2 edges.
+bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out) noexcept {
+  auto& cl = out.centre;
+  const auto& sc = cfg_.stripe;
+  std::fill(cl.state.begin(), cl.state.end(), CentreState::none);
+  cl.first = box_x0_, cl.last = box_x1_;
+  int measured = 0;
+  for (int c = box_x0_; c <= box_x1_; ++c) {
+    int lo = box_y0_, hi = box_y1_;
+    if (use_roi) lo = std::max(lo, roi_lo_[uz(c)]), hi = std::min(hi, roi_hi_[uz(c)]);
+    if (hi - lo < 2) continue;
+    const int n = hi - lo + 1;
+    for (int r = lo; r <= hi; ++r) column_[uz(r - lo)] = pixel(f, r, c);
+    const ColumnPeak pk =
+        find_column_peak({column_.data(), uz(n)}, band_threshold_[uz(c / cfg_.preprocess.band_width)],
+                         static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
+                         {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
+    if (!pk.found) continue;
+    const auto ci = uz(c);
+    cl.u[ci] = static_cast<float>(c);
+    cl.v[ci] = static_cast<float>(lo) + pk.centre;
+    cl.upper[ci] = static_cast<float>(lo) + pk.upper;
+    cl.lower[ci] = static_cast<float>(lo) + pk.lower;
+    cl.amplitude[ci] = pk.amplitude;
+    cl.state[ci] = CentreState::measured;
+    ++measured;
+  }
+  const int need = std::max(sc.min_valid_columns,
+                            static_cast<int>(sc.min_valid_fraction * (box_x1_ - box_x0_ + 1)));
+  if (measured < need) {
+    out.status = Status::no_stripe, out.reason = "too few columns with a stripe peak";
+    return false;
+  }
+  neighbour_criterion(cl, sc.neighbour_window, sc.neighbour_max_jump_px);
+  interpolate_gaps(cl, sc.max_interpolation_gap_px);
+  // Point arrays: measured centres for fits; centre and middle line incl. interpolation.
+  n_points_ = n_mid_ = 0;
+  for (int c = cl.first; c <= cl.last; ++c) {
+    const auto ci = uz(c);
+    if (cl.state[ci] == CentreState::measured) {
+      px_[n_points_] = cl.u[ci], py_[n_points_] = cl.v[ci], ++n_points_;
+    }
+    if (cl.state[ci] == CentreState::measured || cl.state[ci] == CentreState::interpolated) {
+      cols_[n_mid_] = c;
+      mx_[n_mid_] = c;
+      my_[n_mid_] = 0.5 * (cl.upper[ci] + cl.lower[ci]);
+      tx_[n_mid_] = cl.u[ci], ty_[n_mid_] = cl.v[ci];
+      ++n_mid_;
+    }
+  }
+  if (static_cast<int>(n_points_) < need) {
+    out.status = Status::no_stripe, out.reason = "too few consistent stripe columns";
+    return false;
+  }
+  return true;
+}
+
+// Hotelling (23)-(25), then the Hough main line (28) in the transformed frame,
+// then a least-squares refit on the points near it, in image coordinates.
+bool Pipeline::main_line(std::size_t n, const double* x, const double* y, Line2& line) noexcept {
+  const auto& fc = cfg_.features;
+  const Hotelling h = hotelling({x, n}, {y, n});
+  const std::size_t stride = std::max<std::size_t>(1, n / 256);  // Hough cost bound
+  std::size_t m = 0;
+  double xmax = 0, ymin = 0, ymax = 0;
+  for (std::size_t i = 0; i < n; i += stride, ++m) {
+    const Vec2 p = h.forward({x[i], y[i]});
+    hx_[m] = p.x(), hy_[m] = p.y();
+    xmax = std::max(xmax, std::abs(p.x())), ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+  }
+  const double diag = std::hypot(width_, height_);
+  const int q_bins = hough_q_bins(-diag / 2, diag / 2, fc.hough_slope_max, diag / 2, fc.hough_bin_px);
+  const HoughLine hl = hough_main_line({hx_.data(), m}, {hy_.data(), m}, fc.hough_slope_max, fc.hough_slope_steps,
+                                       fc.hough_bin_px, -diag / 2 - fc.hough_slope_max * diag / 2, q_bins, hough_);
+  if (hl.votes < 2) return false;
+  Line2 coarse;
+  coarse.point = h.inverse({0, hl.q});
+  coarse.dir = h.v.transpose() * Vec2(1, hl.p).normalized();
+  if (coarse.dir.x() < 0) coarse.dir = -coarse.dir;
+  for (std::size_t i = 0; i < n; ++i)
+    mask_[i] = std::abs(coarse.distance({x[i], y[i]})) <= fc.main_line_tolerance_px;
+  auto refit = fit_line({x, n}, {y, n}, {mask_.data(), n});
+  line = refit ? *refit : coarse;
+  if (line.dir.x() < 0) line.dir = -line.dir;
+  return true;
+}
+
+// §4.2 on the middle line: TS filter, main line, rotation, second difference,
+// turning points, reverse transform.
+bool Pipeline::second_difference_corners(FrameResult& out) noexcept {
+  const auto& fc = cfg_.features;
+  const std::size_t n = n_mid_;
+  if (!main_line(n, mx_.data(), my_.data(), main_)) return false;
+  const Hotelling h = hotelling({mx_.data(), n}, {my_.data(), n});
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p = h.forward({mx_[i], my_[i]});
+    hx_[i] = p.x(), hy_[i] = p.y();
+  }
+  ts_fuzzy_filter({hy_.data(), n}, {fy_.data(), n});
+  // (29): deviation from the main line in its own (rotated) frame; the main line
+  // found on the middle line, mapped back to the Hotelling frame.
+  const Vec2 lp = h.forward(main_.point);
+  const Vec2 ld = h.v * main_.dir;
+  const Vec2 nrm(-ld.y(), ld.x());
+  for (std::size_t i = 0; i < n; ++i) dev_[i] = nrm.dot(Vec2(hx_[i], fy_[i]) - lp);
+  second_difference({dev_.data(), n}, fc.d2_step_px, {d2_.data(), n});
+  // Threshold: the configured minimum, or well above the second difference's own
+  // noise (speckle), whichever is larger. MAD is robust to the corners themselves.
+  for (std::size_t i = 0; i < n; ++i) work_[i] = std::abs(d2_[i]);
+  std::nth_element(work_.begin(), work_.begin() + static_cast<std::ptrdiff_t>(n / 2), work_.begin() + static_cast<std::ptrdiff_t>(n));
+  const double noise = 1.4826 * work_[n / 2];
+  const double d2_min = std::max(fc.d2_min_px, fc.d2_noise_factor * noise);
+  const std::size_t m = turning_points({d2_.data(), n}, fc.d2_step_px, d2_min, turning_);
+  // The groove side: where the profile departs furthest from the main line.
+  double dmax = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(dev_[i]) > std::abs(dmax)) dmax = dev_[i];
+  // dev_ is measured along the Hotelling-frame normal; express the sign in image terms.
+  const Vec2 img_nrm = h.v.transpose() * nrm;
+  groove_sign_ = (dmax >= 0 ? 1.0 : -1.0) * (img_nrm.dot(main_.normal()) >= 0 ? 1.0 : -1.0);
+  n_candidates_ = 0;
+  for (std::size_t j = 0; j < m && n_candidates_ < kMaxCandidates; ++j) {
+    const auto k = uz(turning_[j]);
+    Candidate& cd = candidates_[n_candidates_++];
+    cd.index = turning_[j];
+    cd.uv = h.inverse({hx_[k], fy_[k]});  // (30)
+    cd.d2 = d2_[k] * (img_nrm.dot(main_.normal()) >= 0 ? 1.0 : -1.0);
+    cd.dev = main_.distance(cd.uv);
+  }
+  out.main_line = main_;
+  out.has_main_line = true;
+  return true;
+}
+
+bool Pipeline::geometric_centre_corners(FrameResult& out) noexcept {
+  const auto& fc = cfg_.features;
+  const std::size_t n = n_mid_;
+  hanning_filter({ty_.data(), n}, fc.hanning_window, {fy_.data(), n});
+  if (!main_line(n, tx_.data(), fy_.data(), main_)) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    dev_[i] = main_.point.y() + (tx_[i] - main_.point.x()) * main_.dir.y() / main_.dir.x();
+  const GrooveShape g = geometric_centre({tx_.data(), n}, {fy_.data(), n}, {dev_.data(), n}, fc.border_px,
+                                         std::max(2, fc.hanning_window));
+  out.main_line = main_;
+  out.has_main_line = true;
+  if (!g.found) return false;
+  auto on_profile = [&](double u) {
+    std::size_t i = 0;
+    while (i + 2 < n && tx_[i + 1] < u) ++i;
+    const double t = std::clamp((u - tx_[i]) / std::max(1e-9, tx_[i + 1] - tx_[i]), 0.0, 1.0);
+    return Vec2(u, fy_[i] + t * (fy_[i + 1] - fy_[i]));
+  };
+  n_candidates_ = 4;
+  candidates_[0] = {0, on_profile(g.b1), 0, 0};
+  candidates_[1] = {g.bottom, Vec2(tx_[uz(g.bottom)], fy_[uz(g.bottom)]), 0, 0};
+  candidates_[2] = {0, on_profile(g.b2), 0, 0};
+  candidates_[3] = {0, main_.foot({g.fu, g.fv}), 0, 0};  // the gravity centre's foot on the main vector
+  groove_sign_ = main_.distance(candidates_[1].uv) >= 0 ? 1.0 : -1.0;
+  return true;
+}
+
+bool Pipeline::features(const ImageView& f, VisionMethod method, FrameResult& out) noexcept {
+  const bool ok = method == VisionMethod::geometric_centre ? geometric_centre_corners(out)
+                                                           : second_difference_corners(out);
+  if (!ok) {
+    out.status = Status::no_features;
+    out.reason = method == VisionMethod::geometric_centre ? "no groove deeper than the border threshold"
+                                                          : "no main line in the stripe";
+    return false;
+  }
+  if (!assemble(f, method, out)) return false;
+  return triangulate(out);
+}
+
+// Splits the measured centre points at the corners, fits each piece (RANSAC,
+// then least squares) and moves each corner to the intersection of its two lines.
+bool Pipeline::refine_corners(Corner* corners, int count, Line2* lines) noexcept {
+  const auto& fc = cfg_.features;
+  const double excl = fc.corner_exclusion_px;
+  double inlier_ratio[5] = {};
+  for (int s = 0; s <= count; ++s) {
+    const double lo = s == 0 ? -1e9 : corners[s - 1].u + excl;
+    const double hi = s == count ? 1e9 : corners[s].u - excl;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n_points_; ++i)
+      if (px_[i] > lo && px_[i] < hi) hx_[m] = px_[i], hy_[m] = py_[i], ++m;
+    if (static_cast<int>(m) < fc.min_segment_points) return false;
+    auto l = ransac_line({hx_.data(), m}, {hy_.data(), m}, fc.ransac_inlier_px, fc.ransac_iterations,
+                         {mask_.data(), m});
+    if (!l) return false;
+    lines[s] = *l;
+    inlier_ratio[s] = static_cast<double>(l->inliers) / static_cast<double>(m);
+  }
+  for (int j = 0; j < count; ++j) {
+    const Line2& a = lines[j];
+    const Line2& b = lines[j + 1];
+    const double angle = angle_between(a, b);
+    auto x = intersect(a, b, std::sin(0.03));
+    const double max_shift = 2.0 * (excl + fc.d2_step_px) + 2.0;
+    if (x && (*x - corners[j].uv).norm() <= max_shift) {
+      corners[j].uv = *x;
+      corners[j].refined = true;
+    }
+    const double q_fit = 1.0 / (1.0 + (a.rms + b.rms) / fc.ransac_inlier_px);
+    const double q_angle = std::min(1.0, angle / 0.15);
+    const double q_inl = std::min(inlier_ratio[j], inlier_ratio[j + 1]);
+    corners[j].confidence = q_fit * q_angle * q_inl * (corners[j].refined ? 1.0 : 0.5);
+  }
+  return true;
+}
+
+bool Pipeline::find_break(int& left_end, int& right_start) const noexcept {
+  // The widest hole between consecutive measured points, or the largest jump across one.
+  const auto& fc = cfg_.features;
+  double best = 0;
+  left_end = right_start = -1;
+  for (std::size_t i = 1; i < n_points_; ++i) {
+    const double du = px_[i] - px_[i - 1], dv = std::abs(py_[i] - py_[i - 1]);
+    const double score = du - 1 >= fc.min_gap_px ? du : (dv >= 3 * cfg_.stripe.neighbour_max_jump_px ? dv : 0);
+    if (score > best) best = score, left_end = static_cast<int>(i - 1), right_start = static_cast<int>(i);
+  }
+  if (left_end < fc.min_segment_points - 1 || static_cast<int>(n_points_) - right_start < fc.min_segment_points)
+    return false;
+  return best > 0;
+}
+
+// Sub-pixel end of a stripe segment along u: where the stripe's brightness on the
+// segment's line falls to half the segment's typical peak.
+double Pipeline::segment_end(const ImageView& f, const Line2& line, int from_col, int dir,
+                             double background) const noexcept {
+  auto amp = [&](int c) {
+    if (c < 0 || c >= width_) return 0.0;
+    const double v = line.point.y() + (c - line.point.x()) * line.dir.y() / line.dir.x();
+    const int r0 = static_cast<int>(std::lround(v));
+    double best = 0;
+    for (int r = std::max(0, r0 - 2); r <= std::min(height_ - 1, r0 + 2); ++r)
+      best = std::max(best, pixel(f, r, c) - background);
+    return best;
+  };
+  double ref[9];
+  int k = 0;
+  for (int j = 1; j <= 9; ++j) ref[k++] = amp(from_col - dir * j);
+  std::nth_element(ref, ref + 4, ref + 9);
+  const double half = 0.5 * ref[4];
+  double prev = amp(from_col);
+  int c = from_col;
+  if (prev < half) {  // the last measured column is already dim: look back
+    while (std::abs(c - from_col) < 8 && amp(c - dir) < half) c -= dir;
+    prev = amp(c - dir);
+    c -= dir;
+  }
+  for (int j = 0; j < 16; ++j) {
+    const double next = amp(c + dir);
+    if (next < half) return c + dir * (prev - half) / std::max(1e-9, prev - next);
+    prev = next;
+    c += dir;
+  }
+  return c;
+}
+
+bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& out) noexcept {
+  const auto& fc = cfg_.features;
+  auto fail = [&](const char* why) {
+    out.status = Status::no_features;
+    out.reason = why;
+    return false;
+  };
+  auto add = [&](FeatureName name, const Vec2& uv, double conf) {
+    Feature& ft = out.features[out.feature_count++];
+    ft.name = name, ft.uv = uv, ft.confidence = std::clamp(conf, 0.0, 1.0);
+  };
+  auto desired_dist = [&](const Vec2& uv) {
+    return fc.desired_uv ? (uv - Vec2((*fc.desired_uv)[0], (*fc.desired_uv)[1])).norm() : 0.0;
+  };
+  Line2 lines[5];
+  Corner corners[4];
+  out.feature_count = 0;
+  const JointType joint = cfg_.joint;
+
+  if (joint == JointType::butt || (joint == JointType::lap)) {
+    int le = -1, rs = -1;
+    if (find_break(le, rs)) {
+      // Two separate pieces: fit each, then find where each piece's brightness ends.
+      for (int s = 0; s < 2; ++s) {
+        const std::size_t from = s == 0 ? 0 : uz(rs), to = s == 0 ? uz(le) + 1 : n_points_;
+        const std::size_t m = to - from;
+        auto l = ransac_line({px_.data() + from, m}, {py_.data() + from, m}, fc.ransac_inlier_px,
+                             fc.ransac_iterations, {mask_.data(), m});
+        if (!l) return fail("a stripe piece beside the break cannot be fitted");
+        lines[s] = *l;
+      }
+      const double ul = segment_end(f, lines[0], static_cast<int>(px_[uz(le)]), +1, background_);
+      const double ur = segment_end(f, lines[1], static_cast<int>(px_[uz(rs)]), -1, background_);
+      auto on = [](const Line2& l, double u) { return Vec2(u, l.point.y() + (u - l.point.x()) * l.dir.y() / l.dir.x()); };
+      const Vec2 a = on(lines[0], ul), b = on(lines[1], ur);
+      const double conf = 1.0 / (1.0 + (lines[0].rms + lines[1].rms) / fc.ransac_inlier_px);
+      main_ = lines[0].inliers >= lines[1].inliers ? lines[0] : lines[1];
+      out.main_line = main_, out.has_main_line = true;
+      if (joint == JointType::butt) {
+        if (b.x() <= a.x()) return fail("butt: the stripe pieces overlap, no gap");
+        add(FeatureName::left_edge, a, conf);
+        add(FeatureName::right_edge, b, conf);
+        out.seam.uv = 0.5 * (a + b);
+      } else {
+        // Lap with the step face unseen: the nearer piece is the upper plate.
+        const auto ha = sensor_.pixel_to_camera(a), hb = sensor_.pixel_to_camera(b);
+        if (!ha || !hb) return fail("lap: the stripe ends do not triangulate");
+        const bool a_upper = ha.point.norm() < hb.point.norm();
+        add(FeatureName::edge, a_upper ? a : b, conf);
+        add(FeatureName::root, a_upper ? b : a, 0.7 * conf);  // the inner corner itself is hidden
+        out.seam.uv = out.features[1].uv;
+      }
+      measure(lines, out);
+      return true;
+    }
+    if (joint == JointType::butt) return fail("butt: no gap in the stripe");
+  }
+
+  if (method == VisionMethod::geometric_centre) {
+    // Candidates: b1, bottom, b2, gravity-centre foot.
+    if (joint == JointType::multi_pass) {
+      const double depth = std::abs(main_.distance(candidates_[1].uv));
+      const double conf = std::min(1.0, depth / (4 * fc.border_px)) / (1.0 + main_.rms);
+      add(FeatureName::left_edge, candidates_[0].uv, conf);
+      add(FeatureName::right_edge, candidates_[2].uv, conf);
+      add(FeatureName::centre, candidates_[3].uv, conf);
+      out.seam.uv = candidates_[3].uv;
+      lines[0] = lines[1] = main_;
+      measure(lines, out);
+      return true;
+    }
+    for (int j = 0; j < 3; ++j) corners[j].u = candidates_[j].uv.x(), corners[j].uv = candidates_[j].uv;
+    if (!refine_corners(corners, 3, lines)) return fail("v-groove: a groove side is too short to fit");
+    add(FeatureName::left_edge, corners[0].uv, corners[0].confidence);
+    add(FeatureName::right_edge, corners[2].uv, corners[2].confidence);
+    add(FeatureName::root, corners[1].uv, corners[1].confidence);
+    out.seam.uv = corners[1].uv;
+    Line2 plates[2] = {lines[0], lines[3]};
+    measure(plates, out);
+    return true;
+  }
+
+  // Second difference: pick corners among the turning points.
+  const std::size_t nc = n_candidates_;
+  if (nc == 0) return fail("no turning point in the stripe");
+  if (joint == JointType::v_groove || joint == JointType::fillet) {
+    // The root: a deep candidate on the groove side (nearest the desired point, §6.3).
+    double deepest = 0;
+    for (std::size_t i = 0; i < nc; ++i)
+      if (candidates_[i].dev * groove_sign_ > deepest) deepest = candidates_[i].dev * groove_sign_;
+    int root = -1;
+    double best = 1e300;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const Candidate& cd = candidates_[i];
+      const double depth = cd.dev * groove_sign_;
+      const double strength = std::abs(cd.d2);
+      if (joint == JointType::v_groove && depth < 0.5 * deepest) continue;
+      const double key = fc.desired_uv ? desired_dist(cd.uv) : -(joint == JointType::v_groove ? depth : strength);
+      if (key < best) best = key, root = static_cast<int>(i);
+    }
+    if (root < 0) return fail("no turning point on the groove side");
+    const Candidate& rc = candidates_[uz(root)];
+    if (joint == JointType::fillet) {
+      corners[0].u = rc.uv.x(), corners[0].uv = rc.uv;
+      if (!refine_corners(corners, 1, lines)) return fail("fillet: a plate is too short to fit");
+      add(FeatureName::root, corners[0].uv, corners[0].confidence);
+      out.seam.uv = corners[0].uv;
+      return true;
+    }
+    // Edges: the strongest opposite-curvature turning point on each side of the root.
+    int left = -1, right = -1;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const Candidate& cd = candidates_[i];
+      if (cd.d2 * rc.d2 >= 0) continue;
+      int& side = cd.uv.x() < rc.uv.x() ? left : right;
+      if (side < 0 || std::abs(cd.d2) > std::abs(candidates_[uz(side)].d2)) side = static_cast<int>(i);
+    }
+    if (left < 0 || right < 0) return fail(left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root");
+    const Candidate* pick[3] = {&candidates_[uz(left)], &rc, &candidates_[uz(right)]};
+    for (int j = 0; j < 3; ++j) corners[j].u = pick[j]->uv.x(), corners[j].uv = pick[j]->uv;
+    if (!refine_corners(corners, 3, lines)) return fail("v-groove: a groove side is too short to fit");
+    add(FeatureName::left_edge, corners[0].uv, corners[0].confidence);
+    add(FeatureName::right_edge, corners[2].uv, corners[2].confidence);
+    add(FeatureName::root, corners[1].uv, corners[1].confidence);
+    out.seam.uv = corners[1].uv;
+    Line2 plates[2] = {lines[0], lines[3]};
+    measure(plates, out);
+    return true;
+  }
+  if (joint == JointType::lap) {
+    // The step: the adjacent pair of opposite-curvature turning points with the
+    // largest combined second difference.
+    int a = -1;
+    double best = 0;
+    for (std::size_t i = 0; i + 1 < nc; ++i) {
+      const Candidate &p = candidates_[i], &q = candidates_[i + 1];
+      if (p.d2 * q.d2 >= 0) continue;
+      const double s = std::abs(p.d2) + std::abs(q.d2);
+      if (s > best) best = s, a = static_cast<int>(i);
+    }
+    if (a < 0) return fail("lap: no step in the stripe");
+    for (int j = 0; j < 2; ++j) corners[j].u = candidates_[uz(a + j)].uv.x(), corners[j].uv = candidates_[uz(a + j)].uv;
+    if (!refine_corners(corners, 2, lines)) return fail("lap: a plate or the step face is too short to fit");
+    const auto h0 = sensor_.pixel_to_camera(corners[0].uv), h1 = sensor_.pixel_to_camera(corners[1].uv);
+    if (!h0 || !h1) return fail("lap: the corners do not triangulate");
+    const int e = h0.point.norm() < h1.point.norm() ? 0 : 1;
+    add(FeatureName::edge, corners[e].uv, corners[e].confidence);
+    add(FeatureName::root, corners[1 - e].uv, corners[1 - e].confidence);
+    out.seam.uv = corners[1 - e].uv;
+    Line2 plates[2] = {lines[0], lines[2]};
+    measure(plates, out);
+    return true;
+  }
+  return fail("joint type not handled by the second-difference method");
+}
+
+bool Pipeline::triangulate(FrameResult& out) noexcept {
+  for (std::size_t i = 0; i < out.feature_count; ++i) {
+    const auto hit = sensor_.pixel_to_camera(out.features[i].uv);
+    if (!hit) {
+      out.status = Status::triangulation_failed, out.reason = "a feature's ray misses the laser plane";
+      return false;
+    }
+    out.features[i].xyz = hit.point;
+  }
+  const auto hit = sensor_.pixel_to_camera(out.seam.uv);
+  if (!hit) {
+    out.status = Status::triangulation_failed, out.reason = "the seam point's ray misses the laser plane";
+    return false;
+  }
+  out.seam.xyz = hit.point;
+  double conf = 1;
+  for (std::size_t i = 0; i < out.feature_count; ++i) conf = std::min(conf, out.features[i].confidence);
+  out.seam.confidence = conf;
+  out.seam.name = out.feature_count ? out.features[out.feature_count - 1].name : FeatureName::root;
+  out.status = Status::ok;
+  return true;
+}
+
+// gap, mismatch and area in the laser plane, mm. plates[0] / plates[1] are the
+// surface lines left and right of the joint (image).
+void Pipeline::measure(const Line2* plates, FrameResult& out) noexcept {
+  out.gap_mm = out.mismatch_mm = out.area_mm2 = kNaN;
+  const Feature* l = nullptr;
+  const Feature* r = nullptr;
+  for (std::size_t i = 0; i < out.feature_count; ++i) {
+    const FeatureName n = out.features[i].name;
+    if (n == FeatureName::left_edge || n == FeatureName::edge) l = &out.features[i];
+    if (n == FeatureName::right_edge || (n == FeatureName::root && out.joint == JointType::lap)) r = &out.features[i];
+  }
+  if (!l || !r) return;
+  const auto a = sensor_.pixel_to_camera(l->uv), b = sensor_.pixel_to_camera(r->uv);
+  if (!a || !b) return;
+  if (out.joint != JointType::lap) out.gap_mm = (b.point - a.point).norm();
+  // Mismatch: distance of the right point from the left plate's surface line (3-D).
+  const Line2& lp = plates[0];
+  const auto p0 = sensor_.pixel_to_camera(lp.at(-50)), p1 = sensor_.pixel_to_camera(lp.at(50));
+  if (p0 && p1) {
+    const Vec3 d = (p1.point - p0.point).normalized();
+    const Vec3 w = b.point - p0.point;
+    out.mismatch_mm = (w - d * d.dot(w)).norm();
+  }
+  if (out.joint == JointType::lap) return;
+  // Area between the profile and the straight line joining the edges (shoelace in 3-D).
+  Vec3 acc = Vec3::Zero();
+  Vec3 prev = a.point;
+  for (std::size_t i = 0; i < n_points_; ++i) {
+    if (px_[i] <= l->uv.x() || px_[i] >= r->uv.x()) continue;
+    const auto h = sensor_.pixel_to_camera({px_[i], py_[i]});
+    if (!h) continue;
+    acc += prev.cross(h.point);
+    prev = h.point;
+  }
+  acc += prev.cross(b.point) + b.point.cross(a.point);
+  out.area_mm2 = 0.5 * acc.norm();
+}
+
+void Pipeline::gate(FrameResult& out) noexcept {
+  if (!cfg_.gating.enabled) return;
+  if (track_valid_) {
+    const double jump = (out.seam.uv - track_uv_).norm();
+    if (jump > cfg_.gating.max_jump_px && rejections_ + 1 < cfg_.gating.reacquire_frames) {
+      ++rejections_;
+      out.status = Status::gated;
+      out.reason = "gross error: the seam point jumped away from its track";
+      out.gate_jump_px = jump;
+      out.feature_count = 0;
+      return;
+    }
+  }
+  track_valid_ = true;
+  track_uv_ = out.seam.uv;
+  rejections_ = 0;
+}
+
+void Pipeline::update_roi(const FrameResult& out) noexcept {
+  const auto& cl = out.centre;
+  if (!cfg_.roi.enabled || !(out.status == Status::ok || out.status == Status::gated)) {
+    roi_valid_ = false;
+    return;
+  }
+  const int m = cfg_.roi.margin_rows;
+  int x0 = -1, x1 = -1;
+  for (int c = cl.first; c <= cl.last; ++c) {
+    const auto s = cl.state[uz(c)];
+    if (s == CentreState::measured || s == CentreState::interpolated) x1 = c, x0 = x0 < 0 ? c : x0;
+  }
+  if (x0 < 0) {
+    roi_valid_ = false;
+    return;
+  }
+  roi_x0_ = std::max(0, x0 - cfg_.roi.margin_cols), roi_x1_ = std::min(width_ - 1, x1 + cfg_.roi.margin_cols);
+  roi_y0_ = height_, roi_y1_ = -1;
+  // Per column: the last centre +- margin; across holes, the span of both sides.
+  float last_v = cl.v[uz(x0)];
+  for (int c = roi_x0_; c <= roi_x1_; ++c) {
+    const auto ci = uz(c);
+    const bool have = c >= cl.first && c <= cl.last &&
+                      (cl.state[ci] == CentreState::measured || cl.state[ci] == CentreState::interpolated);
+    float lo = last_v, hi = last_v;
+    if (have) {
+      lo = hi = cl.v[ci], last_v = cl.v[ci];
+    } else {
+      int k = c + 1;
+      while (k <= x1 && !(cl.state[uz(k)] == CentreState::measured || cl.state[uz(k)] == CentreState::interpolated)) ++k;
+      if (k <= x1) lo = std::min(lo, cl.v[uz(k)]), hi = std::max(hi, cl.v[uz(k)]);
+    }
+    roi_lo_[ci] = std::max(0, static_cast<int>(lo) - m);
+    roi_hi_[ci] = std::min(height_ - 1, static_cast<int>(hi) + 1 + m);
+    roi_y0_ = std::min(roi_y0_, roi_lo_[ci]), roi_y1_ = std::max(roi_y1_, roi_hi_[ci]);
+  }
+  roi_valid_ = true;
+}
+
+void Pipeline::remember_frame(const ImageView& f) noexcept {
+  if (!use_min_) return;
+  // Only the rows the next frame will search: the ROI band, or everything.
+  const int y0 = roi_valid_ ? roi_y0_ : 0, y1 = roi_valid_ ? roi_y1_ : height_ - 1;
+  for (int r = y0; r <= y1; ++r)
+    std::memcpy(prev_.data() + uz(r) * uz(width_), f.data + uz(r) * f.stride, uz(width_));
+  prev_y0_ = y0, prev_y1_ = y1;
+}
+
+}  // namespace seamtrack::vision
