@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "seamtrack/vision/stripe.hpp"
+
+using namespace seamtrack::vision;
+
+namespace {
+
+// A sampled Gaussian stripe cross-section on a background (a hand-made column).
+std::vector<std::uint8_t> gaussian_column(int n, double centre, double sigma, double peak, double bg) {
+  std::vector<std::uint8_t> c(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    c[static_cast<std::size_t>(i)] =
+        static_cast<std::uint8_t>(std::lround(bg + peak * std::exp(-0.5 * (i - centre) * (i - centre) / (sigma * sigma))));
+  return c;
+}
+
+struct Peak {
+  float taps[31];
+  int radius;
+  std::vector<float> scratch = std::vector<float>(200);
+  Peak() { radius = gaussian_kernel(1.2, taps); }
+  ColumnPeak operator()(const std::vector<std::uint8_t>& c, float t = 60, float bg = 20, int max_width = 40) {
+    return find_column_peak(c, t, bg, 0.3f, max_width, {taps, static_cast<std::size_t>(2 * radius + 1)}, radius,
+                            scratch);
+  }
+};
+
+}  // namespace
+
+TEST(GaussianKernel, IsNormalisedAndSymmetric) {
+  float taps[31];
+  const int r = gaussian_kernel(1.2, taps);
+  EXPECT_EQ(r, 4);
+  double sum = 0;
+  for (int k = 0; k <= 2 * r; ++k) sum += taps[k];
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  EXPECT_FLOAT_EQ(taps[0], taps[2 * r]);
+  EXPECT_GT(taps[r], taps[r + 1]);
+}
+
+TEST(ColumnPeak, SubPixelCentroidOfAGaussianStripe) {
+  Peak peak;
+  for (double centre : {30.0, 30.25, 30.5, 30.8, 47.37}) {
+    const auto p = peak(gaussian_column(100, centre, 1.5, 180, 20));
+    ASSERT_TRUE(p.found) << centre;
+    EXPECT_NEAR(p.centre, centre, 0.03) << centre;
+    EXPECT_NEAR(p.amplitude, 180 * 0.85, 40);  // smoothed peak: lower than the raw one
+    // The binary stripe's edges are symmetric about the centre.
+    EXPECT_NEAR(0.5 * (p.upper + p.lower), centre, 0.05);
+    EXPECT_LT(p.upper, centre);
+    EXPECT_GT(p.lower, centre);
+  }
+}
+
+TEST(ColumnPeak, MainPeakIsTheOneWithTheLargestArea) {
+  Peak peak;
+  auto c = gaussian_column(120, 80.4, 2.0, 150, 20);
+  // A brighter but one-pixel-thin reflection elsewhere.
+  c[20] = 250;
+  const auto p = peak(c);
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.centre, 80.4, 0.05);
+}
+
+TEST(ColumnPeak, NothingAboveThresholdIsNotFound) {
+  Peak peak;
+  const auto p = peak(gaussian_column(50, 25, 1.5, 30, 20));  // peak 50 < threshold 60
+  EXPECT_FALSE(p.found);
+  EXPECT_FALSE(p.too_wide);
+}
+
+TEST(ColumnPeak, GlareWiderThanTheLimitIsRefused) {
+  Peak peak;
+  std::vector<std::uint8_t> c(100, 20);
+  for (int i = 10; i < 80; ++i) c[static_cast<std::size_t>(i)] = 240;
+  const auto p = peak(c, 60, 20, 40);
+  EXPECT_FALSE(p.found);
+  EXPECT_TRUE(p.too_wide);
+}
+
+TEST(ColumnPeak, SaturatedPlateauCentreIsItsMiddle) {
+  Peak peak;
+  std::vector<std::uint8_t> c(60, 10);
+  for (int i = 20; i <= 27; ++i) c[static_cast<std::size_t>(i)] = 255;
+  c[19] = c[28] = 120;
+  const auto p = peak(c, 60, 10);
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.centre, 23.5, 0.02);
+}
+
+namespace {
+CentreLine line_of(const std::vector<float>& v) {
+  CentreLine l;
+  l.resize(static_cast<int>(v.size()));
+  l.first = 0;
+  l.last = static_cast<int>(v.size()) - 1;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    l.u[i] = static_cast<float>(i);
+    l.v[i] = v[i];
+    l.state[i] = std::isnan(v[i]) ? CentreState::none : CentreState::measured;
+  }
+  return l;
+}
+}  // namespace
+
+TEST(NeighbourCriterion, RejectsAnIsolatedOutlierOnly) {
+  std::vector<float> v(20);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 100.f + 0.2f * static_cast<float>(i);
+  v[9] = 130.f;
+  auto l = line_of(v);
+  neighbour_criterion(l, 3, 3.0);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    EXPECT_EQ(l.state[i], i == 9 ? CentreState::rejected : CentreState::measured) << i;
+}
+
+TEST(InterpolateGaps, FillsShortGapsAndKeepsLongOnes) {
+  const float nan = NAN;
+  auto l = line_of({10, 11, nan, nan, 14, 15, nan, nan, nan, nan, nan, nan, nan, 23});
+  interpolate_gaps(l, 3);
+  EXPECT_EQ(l.state[2], CentreState::interpolated);
+  EXPECT_FLOAT_EQ(l.v[2], 12.f);
+  EXPECT_FLOAT_EQ(l.v[3], 13.f);
+  for (int i = 6; i <= 12; ++i) EXPECT_EQ(l.state[static_cast<std::size_t>(i)], CentreState::none) << i;
+}
