@@ -47,6 +47,8 @@ Pipeline::Pipeline(const config::VisionConfig& vision, const config::SensorConfi
   roi_lo_.assign(w, 0);
   roi_hi_.assign(w, 0);
   row_profile_.assign(h, 0);
+  row_max_.assign(h, 0);
+  col_max_.assign(w, 0);
   const std::size_t bands = w / uz(cfg_.preprocess.band_width) + 1;
   band_threshold_.assign(bands, 0);
   histogram_.assign(bands * kLevels, 0);
@@ -78,6 +80,22 @@ void Pipeline::reset() noexcept {
   roi_valid_ = false;
   track_valid_ = false;
   rejections_ = 0;
+}
+
+const std::uint8_t* Pipeline::prev_row(int row) const noexcept {
+  return use_min_ && row >= prev_y0_ && row <= prev_y1_ ? prev_.data() + uz(row) * uz(width_) : nullptr;
+}
+
+void Pipeline::gather_column(const ImageView& f, int col, int lo, int hi) noexcept {
+  const std::uint8_t* p = f.data + uz(lo) * f.stride + uz(col);
+  std::uint8_t* out = column_.data();
+  // Rows with a previous frame take the temporal minimum (20); the others are copied.
+  const int m0 = use_min_ ? std::max(lo, prev_y0_) : hi + 1, m1 = use_min_ ? std::min(hi, prev_y1_) : hi;
+  int r = lo;
+  for (; r <= hi && r < m0; ++r, p += f.stride) *out++ = *p;
+  const std::uint8_t* q = prev_.data() + uz(r) * uz(width_) + uz(col);
+  for (; r <= m1; ++r, p += f.stride, q += width_) *out++ = std::min(*p, *q);
+  for (; r <= hi; ++r, p += f.stride) *out++ = *p;
 }
 
 std::uint8_t Pipeline::pixel(const ImageView& f, int row, int col) const noexcept {
@@ -149,42 +167,62 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   const int x0 = use_roi ? roi_x0_ : 0, x1 = use_roi ? roi_x1_ : width_ - 1;
   const int y0 = use_roi ? roi_y0_ : 0, y1 = use_roi ? roi_y1_ : height_ - 1;
   const int gx0 = x0 + (off - x0 % step + step) % step;  // first grid column >= x0
-  // (18): mean grey on the horizontal and vertical grid lines.
-  double sum = 0;
-  long count = 0;
+  // One pass over the grid lines: the sum for (18), per row the maximum and the
+  // sum of its vertical-line pixels (for (19) and (31)), per column the maximum.
+  std::uint64_t sum = 0, count = 0;
+  std::fill(col_max_.begin() + x0, col_max_.begin() + x1 + 1, std::uint8_t{0});
+  const int nv = gx0 <= x1 ? (x1 - gx0) / step + 1 : 0;
   for (int r = y0; r <= y1; ++r) {
+    const std::uint8_t* cur = f.data + uz(r) * f.stride;
+    const std::uint8_t* pv = prev_row(r);
+    std::uint32_t vs = 0;
+    std::uint8_t vmax = 0;
+    std::uint8_t* cm = col_max_.data();
     if (r % step == off) {
-      for (int c = x0; c <= x1; ++c) sum += pixel(f, r, c);
-      count += x1 - x0 + 1;
+      // A horizontal line: every pixel.
+      std::uint32_t rs = 0;
+      for (int c = x0; c <= x1; ++c) {
+        const std::uint8_t g = pv ? std::min(cur[c], pv[c]) : cur[c];
+        rs += g;
+        cm[c] = std::max(cm[c], g);
+      }
+      sum += rs;
+      count += uz(x1 - x0 + 1);
+      for (int c = gx0; c <= x1; c += step) {
+        const std::uint8_t g = pv ? std::min(cur[c], pv[c]) : cur[c];
+        vs += g, vmax = std::max(vmax, g);
+      }
     } else {
-      for (int c = gx0; c <= x1; c += step) sum += pixel(f, r, c), ++count;
+      for (int c = gx0; c <= x1; c += step) {
+        const std::uint8_t g = pv ? std::min(cur[c], pv[c]) : cur[c];
+        vs += g, vmax = std::max(vmax, g);
+        cm[c] = std::max(cm[c], g);
+      }
+      sum += vs;
+      count += uz(nv);
     }
+    row_profile_[uz(r)] = vs;
+    row_max_[uz(r)] = vmax;
   }
   if (count == 0) {
     out.status = Status::no_stripe, out.reason = "empty search area";
     return false;
   }
-  background_ = sum / static_cast<double>(count);
+  background_ = static_cast<double>(sum) / static_cast<double>(count);
   out.background = background_;
-  // (19): extent of grid pixels brighter than B + T1; row intensity for (31).
+  // (19): the extent of grid pixels brighter than B + T1.
   const double hit = background_ + pc.t1;
   int hx0 = width_, hx1 = -1, hy0 = height_, hy1 = -1;
-  for (int r = y0; r <= y1; ++r) {
-    double row_sum = 0;
-    const bool full_row = r % step == off;
-    for (int c = full_row ? x0 : gx0; c <= x1; c += full_row ? 1 : step) {
-      const double g = pixel(f, r, c);
-      if (g > hit) {
-        hx0 = std::min(hx0, c), hx1 = std::max(hx1, c), hy0 = std::min(hy0, r), hy1 = std::max(hy1, r);
-        if (!full_row || (c - gx0) % step == 0) row_sum += g - hit;
-      }
-    }
-    row_profile_[uz(r)] = row_sum;
-  }
-  if (hx1 < 0) {
+  for (int c = x0; c <= x1; ++c)
+    if (col_max_[uz(c)] > hit) hx0 = std::min(hx0, c), hx1 = c;
+  for (int r = y0; r <= y1; ++r)
+    if (row_max_[uz(r)] > hit) hy0 = std::min(hy0, r), hy1 = r;
+  if (hx1 < 0 || hy1 < 0) {
     out.status = Status::no_stripe, out.reason = "nothing brighter than background + T1";
     return false;
   }
+  // Row intensity above background on the vertical lines (31).
+  for (int r = y0; r <= y1; ++r) row_profile_[uz(r)] -= background_ * nv;
   box_x0_ = std::max(x0, hx0 - step), box_x1_ = std::min(x1, hx1 + step);
   box_y0_ = std::max(y0, hy0 - pc.margin_px), box_y1_ = std::min(y1, hy1 + pc.margin_px);
   if (pc.seam_area) {
@@ -208,8 +246,12 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   std::fill(histogram_.begin() + b0 * kLevels, histogram_.begin() + (b1 + 1) * kLevels, 0);
   const int sample = std::max(1, std::min(step, bw / 2));  // at least two sampled columns per band
   const int sx0 = box_x0_ + (off - box_x0_ % sample + sample) % sample;
-  for (int r = box_y0_; r <= box_y1_; ++r)
-    for (int c = sx0; c <= box_x1_; c += sample) ++histogram_[uz((c / bw) * kLevels + pixel(f, r, c) / 10)];
+  for (int r = box_y0_; r <= box_y1_; ++r) {
+    const std::uint8_t* cur = f.data + uz(r) * f.stride;
+    const std::uint8_t* pv = prev_row(r);
+    for (int c = sx0; c <= box_x1_; c += sample)
+      ++histogram_[uz((c / bw) * kLevels + (pv ? std::min(cur[c], pv[c]) : cur[c]) / 10)];
+  }
   for (int b = b0; b <= b1; ++b) {
     const std::int32_t* hb = histogram_.data() + b * kLevels;
     const int cols = std::max(1, std::min((b + 1) * bw - 1, box_x1_) - std::max(b * bw, box_x0_) + 1);
@@ -242,7 +284,7 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     if (use_roi) lo = std::max(lo, roi_lo_[uz(c)]), hi = std::min(hi, roi_hi_[uz(c)]);
     if (hi - lo < 2) continue;
     const int n = hi - lo + 1;
-    for (int r = lo; r <= hi; ++r) column_[uz(r - lo)] = pixel(f, r, c);
+    gather_column(f, c, lo, hi);
     const ColumnPeak pk =
         find_column_peak({column_.data(), uz(n)}, band_threshold_[uz(c / cfg_.preprocess.band_width)],
                          static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,

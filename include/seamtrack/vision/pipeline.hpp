@@ -67,6 +67,8 @@ private:
   void update_roi(const FrameResult& out) noexcept;
   void remember_frame(const ImageView& f) noexcept;
   std::uint8_t pixel(const ImageView& f, int row, int col) const noexcept;
+  const std::uint8_t* prev_row(int row) const noexcept;  // previous frame's row for (20), or null
+  void gather_column(const ImageView& f, int col, int lo, int hi) noexcept;
 
   config::VisionConfig cfg_;
   geometry::SensorModel sensor_;
@@ -86,6 +88,7 @@ private:
   double background_ = 0;
   int box_x0_ = 0, box_x1_ = -1, box_y0_ = 0, box_y1_ = -1;
   std::vector<double> row_profile_;
+  std::vector<std::uint8_t> row_max_, col_max_;
   std::vector<float> band_threshold_;
   std::vector<std::int32_t> histogram_;  // bands x 26 levels (21)
 
