@@ -451,32 +451,39 @@ bool Pipeline::features(const ImageView& f, VisionMethod method, FrameResult& ou
 bool Pipeline::refine_corners(Corner* corners, int count, Line2* lines) noexcept {
   const auto& fc = cfg_.features;
   const double excl = fc.corner_exclusion_px;
+  const double max_shift = 4.0 * (excl + fc.d2_step_px) + 2.0;
   double inlier_ratio[5] = {};
-  for (int s = 0; s <= count; ++s) {
-    const double lo = s == 0 ? -1e9 : corners[s - 1].u + excl;
-    const double hi = s == count ? 1e9 : corners[s].u - excl;
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n_points_; ++i)
-      if (px_[i] > lo && px_[i] < hi) hx_[m] = px_[i], hy_[m] = py_[i], ++m;
-    if (static_cast<int>(m) < fc.min_segment_points) return false;
-    auto l = ransac_line({hx_.data(), m}, {hy_.data(), m}, fc.ransac_inlier_px, fc.ransac_iterations,
-                         {mask_.data(), m});
-    if (!l) return false;
-    lines[s] = *l;
-    inlier_ratio[s] = static_cast<double>(l->inliers) / static_cast<double>(m);
+  Vec2 coarse[4];
+  for (int j = 0; j < count; ++j) coarse[j] = corners[j].uv;
+  // Twice: the second pass splits the points at the refined corners, so a coarse
+  // corner a few pixels off (filtering rounds corners) does not bend the fits.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int s = 0; s <= count; ++s) {
+      const double lo = s == 0 ? -1e9 : corners[s - 1].u + excl;
+      const double hi = s == count ? 1e9 : corners[s].u - excl;
+      std::size_t m = 0;
+      for (std::size_t i = 0; i < n_points_; ++i)
+        if (px_[i] > lo && px_[i] < hi) hx_[m] = px_[i], hy_[m] = py_[i], ++m;
+      if (static_cast<int>(m) < fc.min_segment_points) return false;
+      auto l = ransac_line({hx_.data(), m}, {hy_.data(), m}, fc.ransac_inlier_px, fc.ransac_iterations,
+                           {mask_.data(), m});
+      if (!l) return false;
+      lines[s] = *l;
+      inlier_ratio[s] = static_cast<double>(l->inliers) / static_cast<double>(m);
+    }
+    for (int j = 0; j < count; ++j) {
+      auto x = intersect(lines[j], lines[j + 1], std::sin(0.03));
+      corners[j].refined = x && (*x - coarse[j]).norm() <= max_shift &&
+                           (j == 0 || x->x() > corners[j - 1].u) && (j + 1 == count || x->x() < corners[j + 1].u);
+      corners[j].uv = corners[j].refined ? *x : coarse[j];
+      corners[j].u = corners[j].uv.x();
+    }
   }
   for (int j = 0; j < count; ++j) {
     const Line2& a = lines[j];
     const Line2& b = lines[j + 1];
-    const double angle = angle_between(a, b);
-    auto x = intersect(a, b, std::sin(0.03));
-    const double max_shift = 2.0 * (excl + fc.d2_step_px) + 2.0;
-    if (x && (*x - corners[j].uv).norm() <= max_shift) {
-      corners[j].uv = *x;
-      corners[j].refined = true;
-    }
     const double q_fit = 1.0 / (1.0 + (a.rms + b.rms) / fc.ransac_inlier_px);
-    const double q_angle = std::min(1.0, angle / 0.15);
+    const double q_angle = std::min(1.0, angle_between(a, b) / 0.15);
     const double q_inl = std::min(inlier_ratio[j], inlier_ratio[j + 1]);
     corners[j].confidence = q_fit * q_angle * q_inl * (corners[j].refined ? 1.0 : 0.5);
   }
