@@ -9,6 +9,7 @@
 #include "seamtrack/config/node.hpp"
 #include "seamtrack/config/robot_config.hpp"
 #include "seamtrack/config/sensor_config.hpp"
+#include "seamtrack/config/vision_config.hpp"
 #include "seamtrack/log/log.hpp"
 
 namespace seamtrack::config {
@@ -19,6 +20,7 @@ struct Config {
   log::LogConfig log{};
   CaptureConfig capture{};
   RobotConfig robot{};
+  VisionConfig vision{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 

@@ -1,3 +1,3 @@
-# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log, capture, robot)
+# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log, capture, vision, robot)
 log: {level: info}
 sensr: {}
