@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/sinks/systemd_sink.h>
 #include <spdlog/spdlog.h>
@@ -15,6 +16,8 @@ namespace {
 
 std::mutex g_mutex;
 spdlog::sink_ptr g_sink;
+// The last lines, for `seamctl log`.
+auto g_recent = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(1000);
 Level g_level = Level::info;
 
 spdlog::level::level_enum to_spdlog(Level l) {
@@ -103,11 +106,13 @@ std::string_view to_string(Level l) noexcept {
 void init(const LogConfig& config) {
   std::lock_guard lock(g_mutex);
   g_sink = make_sink(config);
+  g_recent->set_pattern("%Y-%m-%d %H:%M:%S.%e %-5l %-6n %v");
   g_level = config.level;
   // Re-point loggers created before init() at the new sink.
   spdlog::apply_all([&](const std::shared_ptr<spdlog::logger>& l) {
     l->sinks().clear();
     l->sinks().push_back(g_sink);
+    l->sinks().push_back(g_recent);
     l->set_level(to_spdlog(config.level));
   });
 }
@@ -116,7 +121,7 @@ std::shared_ptr<spdlog::logger> get(std::string_view category) {
   std::lock_guard lock(g_mutex);
   std::string name(category);
   if (auto existing = spdlog::get(name)) return existing;
-  auto logger = std::make_shared<spdlog::logger>(name, sink_locked());
+  auto logger = std::make_shared<spdlog::logger>(name, spdlog::sinks_init_list{sink_locked(), g_recent});
   logger->set_level(to_spdlog(g_level));
   logger->flush_on(spdlog::level::warn);
   spdlog::register_logger(logger);
@@ -124,5 +129,7 @@ std::shared_ptr<spdlog::logger> get(std::string_view category) {
 }
 
 Level level() noexcept { return g_level; }
+
+std::vector<std::string> recent(std::size_t n) { return g_recent->last_formatted(n); }
 
 }  // namespace seamtrack::log

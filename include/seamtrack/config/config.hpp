@@ -6,8 +6,10 @@
 #include <vector>
 
 #include "seamtrack/config/capture_config.hpp"
+#include "seamtrack/config/control_config.hpp"
 #include "seamtrack/config/node.hpp"
 #include "seamtrack/config/robot_config.hpp"
+#include "seamtrack/config/runtime_config.hpp"
 #include "seamtrack/config/sensor_config.hpp"
 #include "seamtrack/config/vision_config.hpp"
 #include "seamtrack/log/log.hpp"
@@ -21,6 +23,9 @@ struct Config {
   CaptureConfig capture{};
   RobotConfig robot{};
   VisionConfig vision{};
+  ControlConfig control{};
+  RtConfig rt{};
+  StatusConfig status{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 

@@ -45,7 +45,10 @@ public:
 
   void set_limits(const SafetyLimits& limits) noexcept { limits_ = limits; }
   const SafetyLimits& limits() const noexcept { return limits_; }
-  void reset() noexcept { correction_ = {}; rotation_ = {}; }
+  void reset() noexcept {
+    correction_.setZero();
+    rotation_.setZero();
+  }
 
   // correction: the cross-seam part of the move (what accumulates against the
   // taught path); torch_now / w_R_e: the torch position in the world and the

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <spdlog/logger.h>
 
@@ -37,6 +38,9 @@ void init(const LogConfig& config);
 // The logger for a category ("config", "servo", ...), created on first use.
 // Not for real-time threads (it may allocate).
 std::shared_ptr<spdlog::logger> get(std::string_view category);
+
+// The last `n` formatted lines written by any logger (seamctl log), oldest first.
+std::vector<std::string> recent(std::size_t n);
 
 // The level set by init().
 Level level() noexcept;

@@ -20,6 +20,8 @@ struct FrameDesc {
   std::int64_t timestamp_ns = 0;   // CLOCK_MONOTONIC, when the frame was exposed/dequeued
   std::uint32_t bytesused = 0;
   std::uint32_t flags = 0;
+  const std::uint8_t* data = nullptr;  // 8-bit luma, owned by the source until given back
+  int width = 0, height = 0, stride = 0;
 };
 
 class FrameRing {

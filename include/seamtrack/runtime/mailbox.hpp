@@ -13,7 +13,8 @@ namespace seamtrack::runtime {
 
 template <typename T>
 class Mailbox {
-  static_assert(std::is_trivially_copyable_v<T>, "Mailbox values are copied between threads");
+  // Values are copied on both sides: they must be fixed-size (no allocation in operator=).
+  static_assert(std::is_copy_assignable_v<T> && std::is_default_constructible_v<T>);
 
 public:
   // Writer side.

@@ -1,3 +1,3 @@
-# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log, capture, vision, robot)
+# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log, capture, vision, robot, control, rt, status)
 log: {level: info}
 sensr: {}

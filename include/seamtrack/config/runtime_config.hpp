@@ -1,0 +1,30 @@
+// The `rt:` and `status:` sections: real-time threads and the status socket.
+// Restart-only: changing them needs a restart of seamd (reload refuses them).
+#pragma once
+
+#include <string>
+
+#include "seamtrack/config/node.hpp"
+#include "seamtrack/runtime/realtime.hpp"
+
+namespace seamtrack::config {
+
+struct RtConfig {
+  bool enforce = false;      // true: refuse to start without SCHED_FIFO and locked memory
+  bool lock_memory = true;
+  runtime::ThreadSpec capture{"seam-capture", runtime::SchedPolicy::fifo, 85, -1, 256 * 1024, 64 * 1024};
+  runtime::ThreadSpec servo{"seam-servo", runtime::SchedPolicy::fifo, 80, -1, 1024 * 1024, 256 * 1024};
+  runtime::ThreadSpec robot_io{"seam-robot-io", runtime::SchedPolicy::fifo, 90, -1, 256 * 1024, 64 * 1024};
+};
+
+struct StatusConfig {
+  std::string socket = "/run/seamd/seamd.sock";
+  std::string group;        // owner group and control group; empty: root only
+  unsigned mode = 0660;
+  int max_clients = 32;
+};
+
+RtConfig parse_rt(const Node& node);
+StatusConfig parse_status(const Node& node);
+
+}  // namespace seamtrack::config

@@ -1,0 +1,161 @@
+// seamd: the threads of one seam-tracking daemon and what they share.
+//
+//   capture (FIFO 85)  source → FrameRing ─────────────► servo (FIFO 80)
+//                      ◄──── returned buffers ─────────  vision → control → safety
+//   robot I/O (FIFO 90) ◄── command Mailbox ─────────────┘
+//                       ──► robot Mailbox (pose, link) ──► servo
+//   status (other): socket → operator SpscQueue → servo; snapshots ← everyone
+//
+// Nothing on the three real-time threads allocates or locks after start().
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "seamtrack/capture/frame_source.hpp"
+#include "seamtrack/config/config.hpp"
+#include "seamtrack/control/hybrid_servo.hpp"
+#include "seamtrack/control/safety.hpp"
+#include "seamtrack/log/rt_log.hpp"
+#include "seamtrack/robot/client.hpp"
+#include "seamtrack/runtime/frame_ring.hpp"
+#include "seamtrack/runtime/histogram.hpp"
+#include "seamtrack/runtime/mailbox.hpp"
+#include "seamtrack/runtime/realtime.hpp"
+#include "seamtrack/runtime/status_server.hpp"
+#include "seamtrack/runtime/tracker_state.hpp"
+#include "seamtrack/vision/pipeline.hpp"
+
+namespace seamtrack::runtime {
+
+enum class OperatorCommand : std::uint8_t { teach, start, stop, hold, resume };
+
+// servo → robot I/O: the latest command.
+struct RobotCommand {
+  std::uint64_t seq = 0;
+  bool hold = false;           // hold the arm (and send nothing else)
+  bool move_valid = false;
+  control::Move move;          // end-effector frame
+  double speed_mm_s = 0;
+  std::int64_t frame_ts_ns = 0;  // capture time of the frame it answers
+};
+
+// robot I/O → servo: the latest robot state.
+struct RobotSnapshot {
+  std::uint64_t seq = 0;
+  robot::LinkState link = robot::LinkState::down;
+  robot::LinkReason reason = robot::LinkReason::starting;
+  bool have_pose = false;
+  geometry::Pose w_T_e = geometry::Pose::Identity();
+  std::int64_t pose_ns = 0;
+  bool held = false;
+  bool alarm = false;
+  std::uint64_t moves_ok = 0, moves_failed = 0;
+};
+
+// Live-tunable settings, swapped in by the servo at a frame boundary.
+struct LiveSettings {
+  control::ServoSettings servo;
+  control::SafetyLimits limits;
+  int hold_after_missing = 10;
+};
+
+struct DaemonOptions {
+  std::string config_path;
+  std::string socket_override;  // --socket
+};
+
+class Daemon {
+public:
+  Daemon(config::Config config, DaemonOptions options);
+  ~Daemon();
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  // Opens everything and starts the threads. Throws on any start-up failure.
+  void start();
+  // Holds the robot, then stops every thread (SIGTERM). Idempotent.
+  void shutdown();
+  // Supervisor tick from the main thread: true when every real-time thread advanced
+  // since the last call (the systemd watchdog's condition).
+  bool heartbeats_advanced() noexcept;
+  // SIGHUP / seamctl reload: re-read the file; throws ConfigError (nothing changed).
+  nlohmann::json reload();
+  bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
+
+  StateSnapshot state() const noexcept { return state_.get(); }
+  nlohmann::json handle(const nlohmann::json& request, const Peer& peer);
+  const std::string& socket_path() const noexcept { return socket_path_; }
+
+private:
+  void capture_loop() noexcept;
+  void servo_loop() noexcept;
+  void robot_loop() noexcept;
+  void servo_frame(const FrameDesc& d, std::int64_t now_ns) noexcept;
+  void apply_operator(OperatorCommand c, std::int64_t now_ns) noexcept;
+  void transition(TrackerState s, StateReason r, std::int64_t now_ns) noexcept;
+  void send_hold(std::int64_t now_ns) noexcept;
+  nlohmann::json status_json() const;
+  nlohmann::json stats_json() const;
+  nlohmann::json set_key(const std::string& key, const std::string& value);
+  nlohmann::json get_key(const std::string& key) const;
+
+  config::Config config_;
+  DaemonOptions options_;
+  std::string socket_path_;
+
+  log::RtLogger cap_log_{"cap"}, servo_log_{"servo"}, rio_log_{"rio"};
+  log::LogDrain drain_;
+
+  std::unique_ptr<capture::FrameSource> source_;
+  FrameRing ring_{8};
+  int frame_event_ = -1;  // eventfd: capture → servo wake-up
+
+  std::unique_ptr<vision::Pipeline> pipeline_;
+  vision::FrameResult result_;
+  std::unique_ptr<control::HybridServo> servo_;
+  control::SafetyGate gate_{control::SafetyLimits{}};
+
+  std::unique_ptr<robot::RobotClient> client_;
+
+  Mailbox<RobotCommand> command_box_;
+  Mailbox<RobotSnapshot> robot_box_;
+  Mailbox<LiveSettings> live_box_;
+  SpscQueue<OperatorCommand> operator_queue_{16};
+
+  StateCell state_;
+  std::unique_ptr<StatusServer> status_;
+  RtThread capture_thread_, servo_thread_, robot_thread_;
+  MemoryLockReport memory_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> finished_{false};
+  std::atomic<bool> camera_stalled_{false}, camera_lost_{false}, end_of_stream_{false};
+
+  LiveSettings status_live_{};  // the status thread's copy (get, set, reload)
+
+  // Servo-thread state.
+  LiveSettings live_{};
+  RobotSnapshot robot_{};
+  geometry::Pose last_pose_ = geometry::Pose::Identity();
+  bool have_last_pose_ = false;
+  std::uint64_t command_seq_ = 0;
+  int missing_ = 0;
+  int teach_count_ = 0;
+  geometry::Vec2 teach_sum_ = geometry::Vec2::Zero(), teach_min_, teach_max_;
+  std::int64_t last_frame_ns_ = 0, last_wake_ns_ = 0;
+
+  // Statistics (written by the real-time threads, read by status).
+  LatencyHistogram vision_hist_, control_hist_, frame_to_command_hist_, servo_period_hist_, robot_rtt_hist_;
+  std::atomic<std::uint64_t> frames_{0}, ring_drops_{0}, features_ok_{0}, features_missing_{0}, commands_{0},
+      holds_{0}, limit_events_{0}, moves_skipped_{0};
+  std::atomic<double> last_error_px_{0}, last_error_mm_{0};
+  std::atomic<std::uint64_t> heartbeat_[3]{};
+  std::uint64_t seen_heartbeat_[3]{};
+  std::atomic<std::int64_t> start_ns_{0};
+};
+
+}  // namespace seamtrack::runtime

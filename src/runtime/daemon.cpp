@@ -1,0 +1,442 @@
+#include "seamtrack/runtime/daemon.hpp"
+
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmath>
+
+#include "seamtrack/capture/make_source.hpp"
+#include "seamtrack/common/error.hpp"
+#include "seamtrack/geometry/pose.hpp"
+#include "seamtrack/robot/factory.hpp"
+
+namespace seamtrack::runtime {
+namespace {
+
+std::int64_t mono_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+geometry::Pose pose_of(const robot::Position& p) noexcept {
+  return geometry::pose_from_xyz_rpy({p.p[0], p.p[1], p.p[2]}, {p.p[3], p.p[4], p.p[5]});
+}
+
+}  // namespace
+
+Daemon::Daemon(config::Config config, DaemonOptions options)
+    : config_(std::move(config)), options_(std::move(options)) {
+  socket_path_ = options_.socket_override.empty() ? config_.status.socket : options_.socket_override;
+}
+
+Daemon::~Daemon() { shutdown(); }
+
+void Daemon::start() {
+  auto logger = log::get("seamd");
+  // Everything that allocates happens here, before any real-time thread runs.
+  source_ = capture::make_frame_source(config_.capture);
+  pipeline_ = std::make_unique<vision::Pipeline>(config_.vision, config_.sensor);
+  result_ = pipeline_->make_result();
+
+  live_.servo = config_.control.servo;
+  const double fps = config_.capture.fps > 0 ? config_.capture.fps : 25.0;
+  live_.servo.period_s = 1.0 / fps;
+  live_.limits = config_.control.limits;
+  live_.hold_after_missing = config_.control.hold_after_missing;
+  status_live_ = live_;
+  servo_ = std::make_unique<control::HybridServo>(config_.sensor.model(), live_.servo);
+  gate_.set_limits(live_.limits);
+
+  client_ = std::make_unique<robot::RobotClient>(robot::make_channel(config_.robot),
+                                                 robot::client_options(config_.robot), &rio_log_);
+  frame_event_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (frame_event_ < 0) throw DeviceError("eventfd failed");
+
+  status_ = std::make_unique<StatusServer>(
+      StatusServerConfig{socket_path_, config_.status.mode, config_.status.group,
+                         std::size_t(config_.status.max_clients), 4096, 1 << 20},
+      [this](const nlohmann::json& req, const Peer& peer) { return handle(req, peer); });
+  status_->start();
+
+  if (config_.rt.lock_memory) {
+    memory_ = lock_memory(config_.rt.enforce);
+    if (!memory_.locked) logger->warn("{}", memory_.note);
+  }
+  drain_.add(cap_log_);
+  drain_.add(servo_log_);
+  drain_.add(rio_log_);
+  drain_.start();
+
+  source_->start();
+  start_ns_ = mono_ns();
+  running_ = true;
+  state_.set(TrackerState::idle, StateReason::started, start_ns_);
+  robot_thread_.start(config_.rt.robot_io, config_.rt.enforce, [this] { robot_loop(); });
+  capture_thread_.start(config_.rt.capture, config_.rt.enforce, [this] { capture_loop(); });
+  servo_thread_.start(config_.rt.servo, config_.rt.enforce, [this] { servo_loop(); });
+  for (const RtThread* t : {&capture_thread_, &servo_thread_, &robot_thread_}) {
+    const ThreadReport& r = t->report();
+    if (r.degraded)
+      logger->warn("thread {}: asked {} {}, got {} {}: {}", r.name, to_string(r.requested_policy),
+                   r.requested_priority, to_string(r.policy), r.priority, r.note);
+    else
+      logger->info("thread {}: {} {}", r.name, to_string(r.policy), r.priority);
+  }
+  logger->info("seamd running: source {}, robot {} , status socket {}", to_string(config_.capture.source),
+               config::to_string(config_.robot.transport), socket_path_);
+}
+
+void Daemon::shutdown() {
+  if (!running_.exchange(false)) return;
+  // The robot is held before anything stops: the servo thread sends the hold on
+  // its way out, and the robot thread drains it before it ends.
+  servo_thread_.join();
+  capture_thread_.join();
+  robot_thread_.join();
+  if (source_) source_->stop();
+  if (status_) status_->stop();
+  drain_.stop();
+  if (frame_event_ >= 0) close(frame_event_);
+  frame_event_ = -1;
+  finished_ = true;
+}
+
+bool Daemon::heartbeats_advanced() noexcept {
+  bool all = true;
+  for (int i = 0; i < 3; ++i) {
+    const std::uint64_t h = heartbeat_[i].load(std::memory_order_relaxed);
+    all = all && h != seen_heartbeat_[i];
+    seen_heartbeat_[i] = h;
+  }
+  return all;
+}
+
+void Daemon::transition(TrackerState s, StateReason r, std::int64_t now_ns) noexcept {
+  const StateSnapshot cur = state_.get();
+  if (cur.state == s && cur.reason == r) return;
+  state_.set(s, r, now_ns);
+  servo_log_.info("state {} -> {}: {}", to_string(cur.state), to_string(s), to_string(r));
+  if (s == TrackerState::hold || s == TrackerState::fault) {
+    holds_.fetch_add(1, std::memory_order_relaxed);
+    send_hold(now_ns);
+  }
+}
+
+void Daemon::send_hold(std::int64_t now_ns) noexcept {
+  RobotCommand c;
+  c.seq = ++command_seq_;
+  c.hold = true;
+  c.frame_ts_ns = now_ns;
+  command_box_.write(c);
+}
+
+// ---- capture thread ---------------------------------------------------------
+
+void Daemon::capture_loop() noexcept {
+  const auto timeout = std::chrono::milliseconds(config_.capture.timeout_ms);
+  const std::int64_t reopen_ns = std::int64_t(config_.capture.reopen_interval_ms) * 1'000'000;
+  std::int64_t next_reopen = 0;
+  capture::FrameView view;
+  while (running_.load(std::memory_order_acquire)) {
+    heartbeat_[0].fetch_add(1, std::memory_order_relaxed);
+    std::uint32_t back;
+    while (ring_.take_returned(back)) source_->requeue(back);
+    if (camera_lost_.load(std::memory_order_relaxed)) {
+      const std::int64_t now = mono_ns();
+      if (now >= next_reopen) {
+        next_reopen = now + reopen_ns;
+        if (source_->recover()) {
+          camera_lost_ = false;
+          cap_log_.info("camera recovered");
+        }
+      } else {
+        timespec ts{0, 20'000'000};
+        nanosleep(&ts, nullptr);
+      }
+      continue;
+    }
+    const capture::CaptureStatus st = source_->next(view, timeout);
+    switch (st) {
+      case capture::CaptureStatus::ok: {
+        camera_stalled_.store(false, std::memory_order_relaxed);
+        const FrameDesc d{view.index, view.sequence, view.timestamp_ns, view.bytesused, view.flags,
+                          view.data, view.width, view.height, view.stride};
+        if (!ring_.push(d)) {
+          source_->requeue(view.index);
+          ring_drops_.fetch_add(1, std::memory_order_relaxed);
+          break;
+        }
+        const std::uint64_t one = 1;
+        if (write(frame_event_, &one, sizeof one) < 0) {
+        }
+        break;
+      }
+      case capture::CaptureStatus::again: break;
+      case capture::CaptureStatus::timeout:
+        if (!camera_stalled_.exchange(true)) cap_log_.warn("no frame for {} ms: camera stalled", timeout.count());
+        break;
+      case capture::CaptureStatus::end_of_stream:
+        if (!end_of_stream_.exchange(true)) cap_log_.info("end of stream");
+        {
+          timespec ts{0, 10'000'000};
+          nanosleep(&ts, nullptr);
+        }
+        break;
+      case capture::CaptureStatus::device_lost:
+      case capture::CaptureStatus::error:
+        cap_log_.error("camera {}: recovering", capture::to_string(st));
+        camera_lost_ = true;
+        camera_stalled_ = true;
+        next_reopen = 0;
+        break;
+    }
+  }
+}
+
+// ---- servo thread -----------------------------------------------------------
+
+void Daemon::servo_loop() noexcept {
+  const int timeout_ms = config_.capture.timeout_ms;
+  while (running_.load(std::memory_order_acquire)) {
+    heartbeat_[1].fetch_add(1, std::memory_order_relaxed);
+    pollfd p{frame_event_, POLLIN, 0};
+    const int r = poll(&p, 1, timeout_ms / 4 > 0 ? timeout_ms / 4 : 1);
+    const std::int64_t now = mono_ns();
+    OperatorCommand op;
+    while (operator_queue_.try_pop(op)) apply_operator(op, now);
+    LiveSettings ls;
+    if (live_box_.read(ls)) {
+      live_ = ls;
+      servo_->set_settings(live_.servo);
+      gate_.set_limits(live_.limits);
+      servo_log_.info("live settings applied");
+    }
+    RobotSnapshot rs;
+    if (robot_box_.read(rs)) robot_ = rs;
+    const TrackerState st = state_.get().state;
+    const bool active = st == TrackerState::tracking || st == TrackerState::teach;
+    if (active && robot_.link == robot::LinkState::down && st == TrackerState::tracking)
+      transition(TrackerState::hold, StateReason::link_down, now);
+    if (active && camera_lost_.load(std::memory_order_relaxed))
+      transition(TrackerState::hold, StateReason::camera_lost, now);
+    else if (active && camera_stalled_.load(std::memory_order_relaxed))
+      transition(TrackerState::hold, StateReason::camera_stalled, now);
+    if (st == TrackerState::tracking && robot_.alarm) transition(TrackerState::fault, StateReason::robot_alarm, now);
+    if (r <= 0) continue;
+    std::uint64_t ticks;
+    if (read(frame_event_, &ticks, sizeof ticks) < 0) {
+    }
+    FrameDesc d;
+    if (!ring_.pop_latest(d)) continue;
+    if (last_wake_ns_ != 0) servo_period_hist_.record(now - last_wake_ns_);
+    last_wake_ns_ = now;
+    servo_frame(d, now);
+    ring_.give_back(d.buffer);
+  }
+  // Leaving: whatever the state, the arm is held.
+  send_hold(mono_ns());
+  state_.set(TrackerState::idle, StateReason::shutdown, mono_ns());
+}
+
+void Daemon::apply_operator(OperatorCommand c, std::int64_t now) noexcept {
+  const TrackerState st = state_.get().state;
+  switch (c) {
+    case OperatorCommand::teach:
+      teach_count_ = 0;
+      teach_sum_.setZero();
+      transition(TrackerState::teach, StateReason::operator_request, now);
+      break;
+    case OperatorCommand::start:
+    case OperatorCommand::resume:
+      if (!servo_->taught()) {
+        transition(st, StateReason::not_taught, now);
+        break;
+      }
+      if (c == OperatorCommand::start || st == TrackerState::idle) {
+        servo_->reset();
+        gate_.reset();
+      }
+      missing_ = 0;
+      have_last_pose_ = false;
+      {
+        RobotCommand release;
+        release.seq = ++command_seq_;
+        release.hold = false;
+        release.frame_ts_ns = now;
+        command_box_.write(release);
+      }
+      transition(TrackerState::tracking, StateReason::operator_request, now);
+      break;
+    case OperatorCommand::stop:
+      transition(TrackerState::idle, StateReason::operator_request, now);
+      send_hold(now);
+      break;
+    case OperatorCommand::hold:
+      transition(TrackerState::hold, StateReason::operator_request, now);
+      break;
+  }
+}
+
+void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
+  frames_.fetch_add(1, std::memory_order_relaxed);
+  const vision::ImageView view{d.data, d.width, d.height, std::size_t(d.stride)};
+  const std::int64_t t0 = mono_ns();
+  pipeline_->process(view, result_);
+  const std::int64_t t1 = mono_ns();
+  vision_hist_.record(t1 - t0);
+  const bool ok = result_.ok();
+  (ok ? features_ok_ : features_missing_).fetch_add(1, std::memory_order_relaxed);
+
+  const TrackerState st = state_.get().state;
+  if (st == TrackerState::teach) {
+    if (ok) {
+      const geometry::Vec2 uv = result_.seam.uv;
+      if (teach_count_ == 0) teach_min_ = teach_max_ = uv;
+      teach_min_ = teach_min_.cwiseMin(uv);
+      teach_max_ = teach_max_.cwiseMax(uv);
+      teach_sum_ += uv;
+      ++teach_count_;
+      if ((teach_max_ - teach_min_).maxCoeff() > config_.control.teach_max_spread_px) {
+        transition(TrackerState::idle, StateReason::teach_failed, now);
+      } else if (teach_count_ >= config_.control.teach_frames) {
+        servo_->teach(teach_sum_ / teach_count_);
+        servo_log_.info("taught desired image point ({}, {})", servo_->desired_pixel().x(),
+                        servo_->desired_pixel().y());
+        transition(TrackerState::idle, StateReason::taught, now);
+      }
+    }
+    return;
+  }
+  if (st != TrackerState::tracking) return;
+
+  // Executed motion since the last frame, from the robot's reported pose.
+  geometry::Pose executed = geometry::Pose::Identity();
+  if (robot_.have_pose) {
+    if (have_last_pose_) executed = last_pose_.inverse() * robot_.w_T_e;
+    last_pose_ = robot_.w_T_e;
+    have_last_pose_ = true;
+  }
+  control::Feature f;
+  if (ok) {
+    f.valid = true;
+    f.pixel = result_.seam.uv;
+    f.point_ee = config_.sensor.hand_eye * result_.seam.xyz;
+    missing_ = 0;
+  } else if (++missing_ >= live_.hold_after_missing) {
+    transition(TrackerState::hold, StateReason::feature_lost, now);
+    return;
+  }
+  control::StepResult step = servo_->step(f, executed, robot_.w_T_e);
+  last_error_px_.store(step.error_px.norm(), std::memory_order_relaxed);
+  last_error_mm_.store(step.error_mm.norm(), std::memory_order_relaxed);
+  const geometry::Vec3 torch = robot_.w_T_e * live_.servo.torch_tcp;
+  const control::SafetyVerdict v =
+      gate_.check(step.move, step.correction, live_.servo.period_s, torch, robot_.w_T_e.linear());
+  if (v != control::SafetyVerdict::ok) {
+    limit_events_.fetch_add(1, std::memory_order_relaxed);
+    servo_log_.warn("safety: {}", control::to_string(v));
+  }
+  if (control::is_hold(v)) {
+    transition(TrackerState::hold, StateReason::limit, now);
+    return;
+  }
+  RobotCommand c;
+  c.seq = ++command_seq_;
+  c.move_valid = true;
+  c.move = step.move;
+  // Finish the step within one frame period, never slower than the weld speed.
+  c.speed_mm_s = std::max(live_.servo.speed_mm_s, step.move.translation.norm() / live_.servo.period_s);
+  c.frame_ts_ns = d.timestamp_ns;
+  command_box_.write(c);
+  commands_.fetch_add(1, std::memory_order_relaxed);
+  const std::int64_t t2 = mono_ns();
+  control_hist_.record(t2 - t1);
+  frame_to_command_hist_.record(t2 - d.timestamp_ns);
+}
+
+// ---- robot I/O thread -------------------------------------------------------
+
+void Daemon::robot_loop() noexcept {
+  robot::RobotClient& cl = *client_;
+  RobotSnapshot snap;
+  bool held = false;
+  std::uint32_t position_handle = 0;
+  auto next_position = robot::Clock::now();
+  const auto position_period = std::chrono::milliseconds(10);
+  bool draining = false;
+  auto drain_until = robot::Clock::now();
+  for (;;) {
+    heartbeat_[2].fetch_add(1, std::memory_order_relaxed);
+    const bool run = running_.load(std::memory_order_acquire);
+    if (!run && !draining) {
+      draining = true;  // finish the hold sent on the way out
+      drain_until = robot::Clock::now() + std::chrono::milliseconds(500);
+    }
+    const auto now = robot::Clock::now();
+    if (draining && (now >= drain_until || (held && cl.pending() == 0))) break;
+
+    RobotCommand cmd;
+    if (command_box_.read(cmd)) {
+      if (cmd.hold) {
+        if (!held && cl.hold(true, now)) held = true;
+      } else if (held) {
+        if (cl.hold(false, now)) held = false;
+      }
+      if (cmd.move_valid && !held) {
+        if (cl.pending() > 1) {
+          moves_skipped_.fetch_add(1, std::memory_order_relaxed);  // the link is behind: newest wins next frame
+        } else {
+          robot::Move m;
+          for (int i = 0; i < 3; ++i) m.d[i] = cmd.move.translation[i];
+          for (int i = 0; i < 3; ++i) m.d[3 + i] = cmd.move.rotation[i];
+          m.frame = robot::Frame::tool;
+          m.speed_mm_s = cmd.speed_mm_s;
+          cl.submit_move(m, now);
+        }
+      }
+    }
+    if (now >= next_position && position_handle == 0) {
+      position_handle = cl.read_position(now);
+      next_position = now + position_period;
+    }
+
+    const auto deadline = std::min(cl.next_deadline(), now + std::chrono::milliseconds(2));
+    const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
+    pollfd p{cl.fd(), cl.events(), 0};
+    const int r = poll(&p, cl.fd() >= 0 ? 1 : 0, int(std::max<long long>(wait, 0)));
+    const auto after = robot::Clock::now();
+    if (r > 0) cl.on_readable(after);
+    cl.on_timer(after);
+
+    robot::Result res;
+    while (cl.poll_result(res)) {
+      if (res.kind == robot::Request::Kind::position) {
+        if (res.handle == position_handle) position_handle = 0;
+        if (res.ok()) {
+          snap.have_pose = true;
+          snap.w_T_e = pose_of(res.position);
+          snap.pose_ns = mono_ns();
+        }
+      } else if (res.kind == robot::Request::Kind::move) {
+        robot_rtt_hist_.record(std::chrono::duration_cast<std::chrono::nanoseconds>(res.completed - res.submitted).count());
+        (res.ok() ? snap.moves_ok : snap.moves_failed)++;
+        if (!res.ok()) rio_log_.warn("move {} failed: {} ({})", res.handle, robot::to_string(res.outcome),
+                                     robot::to_string(res.code));
+        if (res.code == robot::ControllerCode::alarm) snap.alarm = true;
+      } else if (res.kind == robot::Request::Kind::status && res.ok()) {
+        snap.alarm = res.status.alarm();
+      }
+      if (res.outcome == robot::Outcome::timeout && res.kind == robot::Request::Kind::position) position_handle = 0;
+    }
+    snap.link = cl.link_state();
+    snap.reason = cl.link_reason();
+    snap.held = held;
+    ++snap.seq;
+    robot_box_.write(snap);
+  }
+}
+
+}  // namespace seamtrack::runtime

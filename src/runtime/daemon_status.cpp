@@ -1,0 +1,222 @@
+// The status socket's commands, served on the status thread. Reads only
+// lock-free snapshots and counters; changes go to the servo thread through the
+// operator queue and the live-settings mailbox.
+#include <cmath>
+#include <cstring>
+#include <algorithm>
+#include <sstream>
+
+#include "seamtrack/log/log.hpp"
+
+#include "seamtrack/common/error.hpp"
+#include "seamtrack/config/control_config.hpp"
+#include "seamtrack/runtime/daemon.hpp"
+
+namespace seamtrack::runtime {
+namespace {
+
+nlohmann::json hist_json(const LatencyHistogram& h) {
+  const auto s = h.summary();
+  return {{"count", s.count}, {"p50_us", s.p50_ns / 1e3}, {"p99_us", s.p99_ns / 1e3}, {"max_us", s.max_ns / 1e3}};
+}
+
+nlohmann::json thread_json(const ThreadReport& r) {
+  return {{"name", r.name},         {"policy", to_string(r.policy)}, {"priority", r.priority},
+          {"requested_policy", to_string(r.requested_policy)}, {"requested_priority", r.requested_priority},
+          {"cpu", r.cpu},           {"degraded", r.degraded},        {"note", r.note}};
+}
+
+nlohmann::json mat_json(const geometry::Mat3& m) {
+  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
+}
+
+// Live keys: "control.<key>" and "control.limits.<key>". Parsed with the config
+// file's own parser, so the checks and messages are the same as on load.
+bool is_live_key(const std::string& key) {
+  static const char* keys[] = {"control.speed_mm_s", "control.kp", "control.ki", "control.kd",
+                               "control.integral_limit_mm", "control.hold_after_missing",
+                               "control.limits.max_step_mm", "control.limits.max_step_deg",
+                               "control.limits.max_speed_mm_s", "control.limits.max_correction_mm",
+                               "control.limits.max_correction_deg", "control.limits.action"};
+  for (const char* k : keys)
+    if (key == k) return true;
+  return false;
+}
+
+}  // namespace
+
+nlohmann::json Daemon::status_json() const {
+  const StateSnapshot s = state_.get();
+  nlohmann::json j{{"state", to_string(s.state)},
+                   {"reason", to_string(s.reason)},
+                   {"since_s", double(s.since_ns - start_ns_.load()) / 1e9},
+                   {"transitions", s.transitions},
+                   {"taught", servo_ && servo_->taught()},
+                   {"camera", camera_lost_ ? "lost" : camera_stalled_ ? "stalled" : "ok"},
+                   {"end_of_stream", end_of_stream_.load()}};
+  if (servo_ && servo_->taught()) j["desired_pixel"] = {servo_->desired_pixel().x(), servo_->desired_pixel().y()};
+  return j;
+}
+
+nlohmann::json Daemon::stats_json() const {
+  const double uptime = double(std::max<std::int64_t>(1, (std::chrono::steady_clock::now().time_since_epoch().count() -
+                                                         start_ns_.load()))) / 1e9;
+  const capture::CaptureStats cs = source_ ? source_->stats() : capture::CaptureStats{};
+  const robot::ClientCounters rc = client_ ? client_->counters() : robot::ClientCounters{};
+  return {
+      {"uptime_s", uptime},
+      {"frames", frames_.load()},
+      {"frame_rate_hz", double(frames_.load()) / uptime},
+      {"capture", {{"delivered", cs.frames}, {"dropped", cs.dropped}, {"rejected", cs.rejected},
+                   {"timeouts", cs.timeouts}, {"recoveries", cs.recoveries}}},
+      {"ring", {{"skipped", ring_.skipped()}, {"full_drops", ring_drops_.load()}}},
+      {"features", {{"found", features_ok_.load()}, {"missing", features_missing_.load()}}},
+      {"commands", commands_.load()},
+      {"holds", holds_.load()},
+      {"limit_events", limit_events_.load()},
+      {"moves_skipped", moves_skipped_.load()},
+      {"tracking_error", {{"image_px", last_error_px_.load()}, {"cartesian_mm", last_error_mm_.load()}}},
+      {"latency", {{"vision", hist_json(vision_hist_)},
+                   {"control", hist_json(control_hist_)},
+                   {"frame_to_command", hist_json(frame_to_command_hist_)},
+                   {"servo_period", hist_json(servo_period_hist_)},
+                   {"robot_round_trip", hist_json(robot_rtt_hist_)}}},
+      {"link", {{"state", client_ ? robot::to_string(client_->link_state()) : "none"},
+                {"reason", client_ ? robot::to_string(client_->link_reason()) : "none"},
+                {"sent", rc.sent}, {"retransmissions", rc.retransmissions}, {"timeouts", rc.timeouts},
+                {"busy_retries", rc.busy_retries}, {"moves_ok", rc.moves_ok}, {"moves_failed", rc.moves_failed},
+                {"link_downs", rc.link_downs}}},
+      {"threads", {thread_json(capture_thread_.report()), thread_json(servo_thread_.report()),
+                   thread_json(robot_thread_.report())}},
+      {"memory_locked", memory_.locked},
+      {"log_drops", {{"cap", cap_log_.dropped()}, {"servo", servo_log_.dropped()}, {"rio", rio_log_.dropped()}}},
+  };
+}
+
+nlohmann::json Daemon::get_key(const std::string& key) const {
+  const control::ServoSettings& s = status_live_.servo;
+  const control::SafetyLimits& l = status_live_.limits;
+  if (key == "control.speed_mm_s") return s.speed_mm_s;
+  if (key == "control.kp") return mat_json(s.gains.kp);
+  if (key == "control.ki") return mat_json(s.gains.ki);
+  if (key == "control.kd") return mat_json(s.gains.kd);
+  if (key == "control.integral_limit_mm") return s.gains.integral_limit_mm;
+  if (key == "control.hold_after_missing") return status_live_.hold_after_missing;
+  if (key == "control.limits.max_step_mm") return l.max_step_mm;
+  if (key == "control.limits.max_step_deg") return l.max_step_deg;
+  if (key == "control.limits.max_speed_mm_s") return l.max_speed_mm_s;
+  if (key == "control.limits.max_correction_mm") return l.max_correction_mm;
+  if (key == "control.limits.max_correction_deg") return l.max_correction_deg;
+  if (key == "control.limits.action") return l.action == control::LimitAction::clip ? "clip" : "hold";
+  if (key == "rt.enforce") return config_.rt.enforce;
+  if (key == "capture.source") return std::string(config::to_string(config_.capture.source));
+  if (key == "robot.transport") return config::to_string(config_.robot.transport);
+  if (key == "status.socket") return socket_path_;
+  throw Error("unknown key '" + key + "'");
+}
+
+nlohmann::json Daemon::set_key(const std::string& key, const std::string& value) {
+  if (!is_live_key(key)) {
+    try {
+      (void)get_key(key);
+    } catch (const Error&) {
+      throw Error("unknown key '" + key + "'");
+    }
+    throw Error("'" + key + "' is restart-only: change it in the config file and restart seamd");
+  }
+  // Build a one-key document and parse it with the config file's parser.
+  const std::string sub = key.substr(std::string("control.").size());
+  std::string yaml;
+  if (sub.rfind("limits.", 0) == 0) yaml = "limits: {" + sub.substr(7) + ": " + value + "}\n";
+  else yaml = sub + ": " + value + "\n";
+  config::ControlConfig parsed = config::parse_control(config::Node::parse_text(yaml, "seamctl set " + key));
+  LiveSettings next = status_live_;
+  if (key == "control.speed_mm_s") next.servo.speed_mm_s = parsed.servo.speed_mm_s;
+  else if (key == "control.kp") next.servo.gains.kp = parsed.servo.gains.kp;
+  else if (key == "control.ki") next.servo.gains.ki = parsed.servo.gains.ki;
+  else if (key == "control.kd") next.servo.gains.kd = parsed.servo.gains.kd;
+  else if (key == "control.integral_limit_mm") next.servo.gains.integral_limit_mm = parsed.servo.gains.integral_limit_mm;
+  else if (key == "control.hold_after_missing") next.hold_after_missing = parsed.hold_after_missing;
+  else {
+    // A limits key: the parsed limits hold that key with the others at defaults;
+    // copy just the one that was set.
+    const control::SafetyLimits& p = parsed.limits;
+    control::SafetyLimits& l = next.limits;
+    if (key == "control.limits.max_step_mm") l.max_step_mm = p.max_step_mm;
+    else if (key == "control.limits.max_step_deg") l.max_step_deg = p.max_step_deg;
+    else if (key == "control.limits.max_speed_mm_s") l.max_speed_mm_s = p.max_speed_mm_s;
+    else if (key == "control.limits.max_correction_mm") l.max_correction_mm = p.max_correction_mm;
+    else if (key == "control.limits.max_correction_deg") l.max_correction_deg = p.max_correction_deg;
+    else if (key == "control.limits.action") l.action = p.action;
+  }
+  // The servo thread takes its copy at a frame boundary; this one answers `get`.
+  live_box_.write(next);
+  status_live_ = next;
+  return {{"key", key}, {"value", get_key(key)}, {"applied", "at the next frame"}};
+}
+
+nlohmann::json Daemon::reload() {
+  config::Config fresh = config::load_config(options_.config_path);  // throws: nothing changes
+  // Restart-only sections must be unchanged.
+  std::vector<std::string> refused;
+  const auto differs = [](const auto& a, const auto& b) { return std::memcmp(&a, &b, sizeof a) != 0; };
+  if (fresh.sensor.width != config_.sensor.width || fresh.sensor.height != config_.sensor.height ||
+      !fresh.sensor.hand_eye.isApprox(config_.sensor.hand_eye, 0) ||
+      differs(fresh.sensor.intrinsics, config_.sensor.intrinsics) ||
+      differs(fresh.sensor.laser_plane, config_.sensor.laser_plane))
+    refused.push_back("sensor");
+  if (fresh.capture.source != config_.capture.source || fresh.capture.device != config_.capture.device ||
+      fresh.capture.fps != config_.capture.fps || fresh.capture.buffers != config_.capture.buffers)
+    refused.push_back("capture");
+  if (fresh.robot.transport != config_.robot.transport || fresh.robot.udp_address != config_.robot.udp_address ||
+      fresh.robot.tcp_address != config_.robot.tcp_address || fresh.robot.serial_device != config_.robot.serial_device ||
+      fresh.robot.can_interface != config_.robot.can_interface)
+    refused.push_back("robot");
+  if (fresh.rt.enforce != config_.rt.enforce || fresh.status.socket != config_.status.socket)
+    refused.push_back("rt/status");
+  if (!refused.empty()) {
+    std::string list;
+    for (const auto& r : refused) list += (list.empty() ? "" : ", ") + r;
+    throw Error("reload refused: restart-only settings changed (" + list + "); restart seamd to apply them");
+  }
+  LiveSettings next = status_live_;
+  next.servo = fresh.control.servo;
+  next.servo.period_s = status_live_.servo.period_s;
+  next.limits = fresh.control.limits;
+  next.hold_after_missing = fresh.control.hold_after_missing;
+  live_box_.write(next);
+  status_live_ = next;
+  return {{"reloaded", options_.config_path}, {"applied", "control (at the next frame)"}};
+}
+
+nlohmann::json Daemon::handle(const nlohmann::json& req, const Peer&) {
+  const std::string cmd = req["cmd"];
+  const auto queue = [&](OperatorCommand c) {
+    if (!operator_queue_.try_push(c)) throw Error("busy: too many operator commands queued");
+    return nlohmann::json{{"accepted", cmd}};
+  };
+  if (cmd == "status") return status_json();
+  if (cmd == "stats") return stats_json();
+  if (cmd == "teach") return queue(OperatorCommand::teach);
+  if (cmd == "start") return queue(OperatorCommand::start);
+  if (cmd == "stop") return queue(OperatorCommand::stop);
+  if (cmd == "hold") return queue(OperatorCommand::hold);
+  if (cmd == "resume") return queue(OperatorCommand::resume);
+  if (cmd == "get") {
+    if (!req.contains("key") || !req["key"].is_string()) throw Error("get needs a string \"key\"");
+    return {{"key", req["key"]}, {"value", get_key(req["key"])}};
+  }
+  if (cmd == "set") {
+    if (!req.contains("key") || !req["key"].is_string() || !req.contains("value") || !req["value"].is_string())
+      throw Error("set needs string \"key\" and \"value\"");
+    return set_key(req["key"], req["value"]);
+  }
+  if (cmd == "reload") return reload();
+  if (cmd == "log") {
+    const int n = req.contains("lines") && req["lines"].is_number_integer() ? req["lines"].get<int>() : 50;
+    return {{"lines", log::recent(std::size_t(std::clamp(n, 1, 1000)))}};
+  }
+  throw Error("unknown command '" + cmd + "' (status, stats, teach, start, stop, hold, resume, get, set, reload, log)");
+}
+
+}  // namespace seamtrack::runtime
