@@ -35,7 +35,15 @@ void configure_tty(int fd, const SerialSettings& s) {
   termios t{};
   if (::tcgetattr(fd, &t) != 0) throw DeviceError(s.device + ": tcgetattr: " + std::strerror(errno));
   t = make_termios(t, s);
-  if (::tcsetattr(fd, TCSANOW, &t) != 0) throw DeviceError(s.device + ": tcsetattr: " + std::strerror(errno));
+  if (::tcsetattr(fd, TCSANOW, &t) == 0) return;
+  // glibc reports EINVAL when the driver applied only part of the request; a pty
+  // keeps the speed and raw mode but always reads back CS8 without parity.
+  const int err = errno;
+  termios back{};
+  if (err == EINVAL && ::tcgetattr(fd, &back) == 0 && ::cfgetospeed(&back) == ::cfgetospeed(&t) &&
+      !(back.c_lflag & ICANON))
+    return;
+  throw DeviceError(s.device + ": tcsetattr: " + std::strerror(err));
 }
 
 termios make_termios(const termios& base, const SerialSettings& s) {

@@ -107,6 +107,7 @@ public:
 
 private:
   struct Cached {
+    sockaddr_in from;  // IDs are per client
     std::uint8_t id;
     std::vector<std::uint8_t> request, answer;
   };
@@ -131,7 +132,8 @@ private:
     }
     if (sim_.options().hses_dedupe) {
       for (const Cached& c : cache_)
-        if (c.id == rq.request_id && c.request.size() == d.size() && std::equal(d.begin(), d.end(), c.request.begin())) {
+        if (c.id == rq.request_id && c.from.sin_addr.s_addr == from.sin_addr.s_addr && c.from.sin_port == from.sin_port &&
+            c.request.size() == d.size() && std::equal(d.begin(), d.end(), c.request.begin())) {
           ++stats().duplicates_suppressed;  // a retransmission: answer again, execute nothing
           outbox_.push(*this, c.answer, &from, true, now);
           return;
@@ -139,7 +141,7 @@ private:
     }
     n = execute(rq, out, now);
     if (sim_.options().hses_dedupe) {
-      cache_.push_back({rq.request_id, {d.begin(), d.end()}, {out, out + n}});
+      cache_.push_back({from, rq.request_id, {d.begin(), d.end()}, {out, out + n}});
       if (cache_.size() > 16) cache_.pop_front();
     }
     ++stats().answers;

@@ -1,0 +1,20 @@
+// seamctl: commissioning and control. Subcommand groups live in their own files
+// (robot_command.cpp; daemon commands are added the same way).
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"seamctl: seamtrack control and commissioning"};
+  app.require_subcommand(1);
+  const auto robot = seamctl::add_robot_command(app);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (app.got_subcommand("robot")) return robot();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seamctl: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}
