@@ -41,3 +41,22 @@ function(seamtrack_test name)
     SEAMTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
+
+# Fuzzing (SEAMTRACK_FUZZ, clang only): every library gets coverage and
+# sanitizer instrumentation; seamtrack_fuzz() links libFuzzer's main.
+if(SEAMTRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SEAMTRACK_FUZZ needs clang++ (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  target_compile_options(seamtrack_options INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(seamtrack_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# seamtrack_fuzz(NAME SOURCES... [DEPS ...]) -> libFuzzer binary <build>/bin/fuzz-NAME
+function(seamtrack_fuzz name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(fuzz-${name} ${ARG_SOURCES})
+  target_link_libraries(fuzz-${name} PRIVATE seamtrack_options ${ARG_DEPS})
+  target_link_options(fuzz-${name} PRIVATE -fsanitize=fuzzer)
+endfunction()

@@ -1,0 +1,9 @@
+# libFuzzer targets, built with -DSEAMTRACK_FUZZ=ON by tools/setup/fuzz.sh.
+# Seed corpora: corpus/<name>/.
+if(SEAMTRACK_FUZZ)
+  seamtrack_fuzz(hses_answer SOURCES hses_fuzz.cpp DEPS seamtrack_robot)
+  seamtrack_fuzz(hostctrl_reply SOURCES hostctrl_fuzz.cpp DEPS seamtrack_robot)
+  seamtrack_fuzz(bsc_receiver SOURCES bsc_fuzz.cpp DEPS seamtrack_robot)
+  seamtrack_fuzz(can_frames SOURCES can_fuzz.cpp DEPS seamtrack_robot)
+  seamtrack_fuzz(config_yaml SOURCES config_fuzz.cpp DEPS seamtrack_config)
+endif()
