@@ -178,6 +178,9 @@ TEST_P(PerTransport, DeadLinkGoesDownFailsMovesAndHoldsOnRecovery) {
   // allowance for a loaded or sanitised CI machine waking the loop late.
   EXPECT_GE(down_at - last_answer_before, o.link_timeout);
   EXPECT_LE(down_at - last_answer_before, o.link_timeout + std::chrono::milliseconds(20 + 500));
+  std::printf("[ %s ] down %.0f ms after the last answer (link_timeout %lld ms)\n", name(GetParam()),
+              std::chrono::duration<double, std::milli>(down_at - last_answer_before).count(),
+              static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(o.link_timeout).count()));
   EXPECT_TRUE(sim.held());  // the first command after recovery was HOLD ON
   sim.stop();
   EXPECT_LT(sim.executed().size(), std::size_t(submitted));
