@@ -130,6 +130,11 @@ std::shared_ptr<spdlog::logger> get(std::string_view category) {
 
 Level level() noexcept { return g_level; }
 
-std::vector<std::string> recent(std::size_t n) { return g_recent->last_formatted(n); }
+std::vector<std::string> recent(std::size_t n) {
+  std::vector<std::string> lines = g_recent->last_formatted(n);
+  for (auto& l : lines)
+    while (!l.empty() && (l.back() == '\n' || l.back() == '\r')) l.pop_back();
+  return lines;
+}
 
 }  // namespace seamtrack::log

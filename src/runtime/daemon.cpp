@@ -264,7 +264,7 @@ void Daemon::apply_operator(OperatorCommand c, std::int64_t now) noexcept {
       {
         RobotCommand release;
         release.seq = ++command_seq_;
-        release.hold = false;
+        release.release = true;
         release.frame_ts_ns = now;
         command_box_.write(release);
       }
@@ -347,8 +347,9 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
   c.seq = ++command_seq_;
   c.move_valid = true;
   c.move = step.move;
-  // Finish the step within one frame period, never slower than the weld speed.
-  c.speed_mm_s = std::max(live_.servo.speed_mm_s, step.move.translation.norm() / live_.servo.period_s);
+  // Finish the step well within one frame period (the controller refuses a move
+  // while one runs), never slower than the weld speed.
+  c.speed_mm_s = std::max(live_.servo.speed_mm_s, 1.5 * step.move.translation.norm() / live_.servo.period_s);
   c.frame_ts_ns = d.timestamp_ns;
   command_box_.write(c);
   commands_.fetch_add(1, std::memory_order_relaxed);
@@ -382,7 +383,9 @@ void Daemon::robot_loop() noexcept {
     if (command_box_.read(cmd)) {
       if (cmd.hold) {
         if (!held && cl.hold(true, now)) held = true;
-      } else if (held) {
+      } else if (cmd.release || held) {
+        // Also when this process did not set it: a hold left by an earlier run,
+        // the pendant or the client's own recovery hold.
         if (cl.hold(false, now)) held = false;
       }
       if (cmd.move_valid && !held) {

@@ -11,4 +11,8 @@ namespace seamctl {
 // and gives the exit code.
 std::function<int()> add_robot_command(CLI::App& app);
 
+// Registers the daemon commands (status, stats, teach, ...) and --socket/--json;
+// the returned function runs the chosen one (-1 when none was chosen).
+std::function<int()> add_daemon_commands(CLI::App& app);
+
 }  // namespace seamctl

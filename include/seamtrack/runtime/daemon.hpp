@@ -38,6 +38,7 @@ enum class OperatorCommand : std::uint8_t { teach, start, stop, hold, resume };
 struct RobotCommand {
   std::uint64_t seq = 0;
   bool hold = false;           // hold the arm (and send nothing else)
+  bool release = false;        // take the hold off (start, resume), whoever set it
   bool move_valid = false;
   control::Move move;          // end-effector frame
   double speed_mm_s = 0;

@@ -1,0 +1,102 @@
+// seamd: the seam-tracking daemon. Start-up and signals only; the threads are
+// in the runtime stage (include/seamtrack/runtime/daemon.hpp).
+#include <poll.h>
+#include <signal.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <systemd/sd-daemon.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "seamtrack/common/error.hpp"
+#include "seamtrack/config/config.hpp"
+#include "seamtrack/log/log.hpp"
+#include "seamtrack/runtime/daemon.hpp"
+
+using namespace seamtrack;
+
+int main(int argc, char** argv) {
+  CLI::App app{"seamd: laser-vision seam-tracking daemon"};
+  std::string config_path = "/etc/seamtrack/seamtrack.yaml";
+  runtime::DaemonOptions opts;
+  bool check = false;
+  app.add_option("--config", config_path, "configuration file (docs/config.md)");
+  app.add_option("--socket", opts.socket_override, "status socket path (overrides status.socket)");
+  app.add_flag("--check-config", check, "load and validate the configuration, then exit");
+  CLI11_PARSE(app, argc, argv);
+  opts.config_path = config_path;
+
+  config::Config cfg;
+  try {
+    cfg = config::load_config(config_path);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "seamd: config error: %s\n", e.what());
+    return 2;
+  }
+  log::init(cfg.log);
+  auto logger = log::get("seamd");
+  for (const auto& note : cfg.notes) logger->info("{}", note);
+  if (check) {
+    std::printf("%s: configuration OK\n", config_path.c_str());
+    return 0;
+  }
+
+  // Signals are taken synchronously through a signalfd in this thread; every
+  // other thread inherits the mask and never sees them.
+  sigset_t mask;
+  sigemptyset(&mask);
+  sigaddset(&mask, SIGTERM);
+  sigaddset(&mask, SIGINT);
+  sigaddset(&mask, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &mask, nullptr);
+  const int sfd = signalfd(-1, &mask, SFD_CLOEXEC);
+  signal(SIGPIPE, SIG_IGN);
+
+  runtime::Daemon daemon(cfg, opts);
+  try {
+    daemon.start();
+  } catch (const std::exception& e) {
+    logger->critical("start-up failed: {}", e.what());
+    daemon.shutdown();
+    return 1;
+  }
+  sd_notify(0, "READY=1\nSTATUS=running");
+
+  std::uint64_t watchdog_us = 0;
+  const bool watchdog = sd_watchdog_enabled(0, &watchdog_us) > 0;
+  const auto tick = watchdog ? std::chrono::microseconds(watchdog_us / 2) : std::chrono::microseconds(500'000);
+  int rc = 0;
+  for (;;) {
+    pollfd p{sfd, POLLIN, 0};
+    const int r = poll(&p, 1, int(std::chrono::duration_cast<std::chrono::milliseconds>(tick).count()));
+    if (r > 0) {
+      signalfd_siginfo si{};
+      if (read(sfd, &si, sizeof si) != sizeof si) continue;
+      if (si.ssi_signo == SIGHUP) {
+        try {
+          daemon.reload();
+          logger->info("reloaded {}", config_path);
+        } catch (const std::exception& e) {
+          logger->error("reload: {}; running configuration unchanged", e.what());
+        }
+        continue;
+      }
+      logger->info("signal {}: holding the robot and stopping", si.ssi_signo);
+      sd_notify(0, "STOPPING=1");
+      break;
+    }
+    // The watchdog is fed only while every real-time thread makes progress.
+    if (daemon.heartbeats_advanced()) {
+      if (watchdog) sd_notify(0, "WATCHDOG=1");
+    } else {
+      logger->error("a real-time thread stopped advancing; not feeding the watchdog");
+    }
+  }
+  daemon.shutdown();
+  logger->info("seamd stopped");
+  close(sfd);
+  return rc;
+}
