@@ -75,6 +75,9 @@ Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
   light_.assign(std::size_t(w_) * std::size_t(h_), 0.0f);
   clean_v_.assign(std::size_t(w_), 0.0f);
   glow_col_.assign(std::size_t(w_), 0.0f);
+  row_.assign(std::size_t(w_), 0.0f);
+  ramp_.resize(std::size_t(w_));
+  for (int u = 0; u < w_; ++u) ramp_[std::size_t(u)] = float(scene_.optics.gradient_u * (u - w_ / 2.0));
   halo_col_.assign(std::size_t(w_), 0.0f);
   glow_row_.assign(std::size_t(h_), 0.0f);
   halo_row_.assign(std::size_t(h_), 0.0f);
@@ -127,10 +130,11 @@ bool Renderer::locate(double y, double z, double s0, Hit& hit) const noexcept {
   double h0 = plane_n_w_.dot(path_.frame(s0).point(y, z)) + plane_d_w_;
   double s1 = s0 - h0 / plane_slope_;
   for (int i = 0; i < 16; ++i) {
-    const Vec3 p = path_.frame(s1).point(y, z);
+    const SeamFrame f = path_.frame(s1);
+    const Vec3 p = f.point(y, z);
     const double h1 = plane_n_w_.dot(p) + plane_d_w_;
     if (std::abs(h1) < 1e-9) {
-      hit = {s1, p};
+      hit = {s1, p, f};
       return true;
     }
     const double den = h1 - h0;
@@ -141,8 +145,12 @@ bool Renderer::locate(double y, double z, double s0, Hit& hit) const noexcept {
   return false;
 }
 
+bool Renderer::far_outside(const Vec2& px) const noexcept {
+  return px.x() < -60 || px.x() > w_ + 60 || px.y() < -60 || px.y() > h_ + 60;
+}
+
 bool Renderer::sees(const Profile& p, const Hit& hit, double y, double z, std::size_t seg, bool laser) const noexcept {
-  const SeamFrame f = path_.frame(hit.s);
+  const SeamFrame& f = hit.frame;
   const Vec3 eye = laser ? Vec3(w_T_c_ * laser_c_) : Vec3(w_T_c_.translation());
   if (seg < p.size) {
     const Vec2 n2 = segment_normal(p.segments[seg]);
@@ -164,7 +172,9 @@ double Renderer::dirt_factor(double s, double y) const noexcept {
 void Renderer::sample_profile(const Profile& p) noexcept {
   const auto& o = scene_.optics;
   const double kx = sensor_.camera().intrinsics().kx;
-  const double step = 0.35 * nominal_depth_ / kx;  // mm per ~0.35 px at the nominal distance
+  // ~0.6 px apart at the nominal distance: planar faces project to straight lines, so
+  // the centre line is exact between samples; beads bring their own vertices.
+  const double step = 0.6 * nominal_depth_ / kx;
   const double sigma0 = o.fwhm_px / kFwhmPerSigma;
   const double atten = scene_.disturbances.smoke.enabled ? 1.0 - scene_.disturbances.smoke.density : 1.0;
   const Vec3 laser_w = w_T_c_ * laser_c_;
@@ -179,11 +189,15 @@ void Renderer::sample_profile(const Profile& p) noexcept {
     const Vec2 n2 = segment_normal(seg);
     for (int k = 0; k <= n; ++k) {
       if (k == n && !last_of_piece) break;  // the next segment starts here
+      // Far outside the image: stride ahead (the projection moves < 1 px per step).
+      if (k > 0 && k < n - 8 && n_samples_ > 0 && far_outside(samples_[n_samples_ - 1].pixel) &&
+          samples_[n_samples_ - 1].segment == i) k += 7;
       if (n_samples_ >= samples_.size()) return;
       const Vec2 q = seg.a + (seg.b - seg.a) * (double(k) / n);
       Sample& sm = samples_[n_samples_++];
       sm.segment = std::uint16_t(i);
       sm.ok = false;
+      sm.pixel = Vec2(-1e9, -1e9);
       Hit hit{};
       if (!locate(q.x(), q.y(), s_guess, hit)) continue;
       s_guess = hit.s;
@@ -195,7 +209,7 @@ void Renderer::sample_profile(const Profile& p) noexcept {
       sm.pixel = *px;
       if (px->x() < -8 || px->x() > w_ + 8 || px->y() < -8 || px->y() > h_ + 8) continue;
       if (!sees(p, hit, q.x(), q.y(), i, true) || !sees(p, hit, q.x(), q.y(), i, false)) continue;
-      const SeamFrame f = path_.frame(hit.s);
+      const SeamFrame& f = hit.frame;
       const Vec3 n3 = n2.x() * f.right() + n2.y() * f.up;
       const Vec3 to_laser = laser_w - hit.world;
       const double r = to_laser.norm();
@@ -349,27 +363,31 @@ void Renderer::geometric_centre(GroundTruth& gt) const noexcept {
 void Renderer::draw_column_gauss(int u, double v, double sn, double sf, double peak, bool far_down) noexcept {
   if (u < 0 || u >= w_ || peak <= 0) return;
   const double s_up = far_down ? sn : sf, s_down = far_down ? sf : sn;
-  const int v0 = std::max(0, int(std::floor(v - 3.5 * s_up))), v1 = std::min(h_ - 1, int(std::ceil(v + 3.5 * s_down)));
-  const double speckle = scene_.optics.speckle;
-  for (int y = v0; y <= v1; ++y) {
-    const double d = y - v, s = d < 0 ? s_up : s_down;
-    float val = float(peak * std::exp(-0.5 * d * d / (s * s)));
-    const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(u);
-    if (speckle > 0) val *= std::max(0.0f, 1.0f + float(speckle) * noise_[(idx * 0x9E3779B1u + speckle_seed_) & (kNoiseTable - 1)]);
-    light_[idx] = std::max(light_[idx], val);
+  const int vc = int(std::floor(v));
+  // Walk out from the centre both ways; exp(-d^2/2s^2) by recurrence (two multiplies a pixel).
+  for (int side = 0; side < 2; ++side) {
+    const double s = side == 0 ? s_up : s_down, step = side == 0 ? -1.0 : 1.0;
+    int y = side == 0 ? vc : vc + 1;
+    const double d0 = y - v;
+    const int n = int(std::ceil(3.5 * s)) + 1;
+    double g = peak * std::exp(-0.5 * d0 * d0 / (s * s));
+    double r = std::exp(-(2 * d0 * step + 1) / (2 * s * s));  // g(d0 + step) / g(d0)
+    const double q = std::exp(-1 / (s * s));
+    for (int k = 0; k < n; ++k, y += int(step), g *= r, r *= q) {
+      if (y < 0 || y >= h_) break;
+      const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(u);
+      light_[idx] = std::max(light_[idx], float(g) * speckle_at(idx));
+    }
   }
 }
 
 void Renderer::draw_row_gauss(int v, double u, double sigma, double peak) noexcept {
   if (v < 0 || v >= h_ || peak <= 0) return;
   const int u0 = std::max(0, int(std::floor(u - 3.5 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(u + 3.5 * sigma)));
-  const double speckle = scene_.optics.speckle;
   for (int x = u0; x <= u1; ++x) {
     const double d = x - u;
-    float val = float(peak * std::exp(-0.5 * d * d / (sigma * sigma)));
     const std::size_t idx = std::size_t(v) * std::size_t(w_) + std::size_t(x);
-    if (speckle > 0) val *= std::max(0.0f, 1.0f + float(speckle) * noise_[(idx * 0x9E3779B1u + speckle_seed_) & (kNoiseTable - 1)]);
-    light_[idx] = std::max(light_[idx], val);
+    light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d * d / (sigma * sigma))) * speckle_at(idx));
   }
 }
 
@@ -479,22 +497,29 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
 void Renderer::compose(std::uint64_t seed, ImageView out) noexcept {
   const auto& o = scene_.optics;
   SplitMix rng(seed ^ 0x636f6d70ull);
-  const bool noisy = o.shot_noise > 0 || o.read_noise > 0;
+  const bool noisy = o.shot_noise > 0 || o.read_noise > 0, glow = glow_a_ > 0 || halo_a_ > 0;
   const float shot = float(o.shot_noise), read = float(o.read_noise);
-  const float gu = float(o.gradient_u), cu = float(w_ / 2.0);
+  const std::size_t w = std::size_t(w_);
+  float* acc = row_.data();
+  // Straight loops over one row each, so the compiler vectorises them.
   for (int v = 0; v < h_; ++v) {
     const float base = float(o.background + o.gradient_v * (v - h_ / 2.0) - o.black_level) + veil_;
-    const float gr = glow_a_ * glow_row_[std::size_t(v)], hr = halo_a_ * halo_row_[std::size_t(v)];
-    const float* light = light_.data() + std::size_t(v) * std::size_t(w_);
+    const float* light = light_.data() + std::size_t(v) * w;
+    for (std::size_t u = 0; u < w; ++u) acc[u] = base + ramp_[u] + light[u];
+    if (glow) {
+      const float gr = glow_a_ * glow_row_[std::size_t(v)], hr = halo_a_ * halo_row_[std::size_t(v)];
+      for (std::size_t u = 0; u < w; ++u) acc[u] += gr * glow_col_[u] + hr * halo_col_[u];
+    }
+    if (noisy) {
+      const float* n1 = noise_.data() + (rng.next() & (kNoiseTable - 1 - 2 * w));
+      const float* n2 = n1 + w;
+      for (std::size_t u = 0; u < w; ++u) acc[u] += std::sqrt(std::max(acc[u], 0.0f) * shot) * n1[u] + read * n2[u];
+    }
     std::uint8_t* row = out.data + v * out.stride;
-    const float* n1 = noise_.data() + (rng.next() & (kNoiseTable - 1 - 2 * std::size_t(w_)));
-    const float* n2 = n1 + w_;
-    for (int u = 0; u < w_; ++u) {
-      float x = base + gu * (float(u) - cu) + light[u];
-      if (gr > 0 || hr > 0) x += gr * glow_col_[std::size_t(u)] + hr * halo_col_[std::size_t(u)];
-      if (noisy) x += std::sqrt(std::max(x, 0.0f) * shot) * n1[u] + read * n2[u];
-      x = std::clamp(x, 0.0f, 255.0f);
-      row[u] = std::uint8_t(x + 0.5f);
+    for (std::size_t u = 0; u < w; ++u) {
+      float x = acc[u] > 0.0f ? acc[u] : 0.0f;
+      x = x < 255.0f ? x : 255.0f;
+      row[u] = std::uint8_t(int(x + 0.5f));  // saturation: the sensor clips at 255
     }
   }
 }

@@ -98,9 +98,11 @@ private:
   struct Hit {        // where a profile point (y, z) meets the laser plane
     double s;
     geometry::Vec3 world;
+    SeamFrame frame;  // the seam frame at s
   };
 
   bool locate(double y, double z, double s_guess, Hit& hit) const noexcept;
+  bool far_outside(const geometry::Vec2& px) const noexcept;
   double find_crossing(double s_guess) const noexcept;
   void fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept;
   bool sees(const Profile& p, const Hit& hit, double y, double z, std::size_t seg, bool laser) const noexcept;
@@ -138,6 +140,13 @@ private:
   std::uint32_t speckle_seed_ = 0;
   std::vector<float> glow_col_, glow_row_, halo_col_, halo_row_;
   std::vector<float> noise_;      // N(0,1) table, drawn from by per-row offsets
+  std::vector<float> row_, ramp_; // one row being composed; the background's u gradient
+  // Multiplicative speckle of one pixel, fixed within a frame (so overlapping legs agree).
+  float speckle_at(std::size_t idx) const noexcept {
+    if (scene_.optics.speckle <= 0) return 1.0f;
+    const float n = noise_[(idx * 0x9E3779B1u + speckle_seed_) & (noise_.size() - 1)];
+    return std::max(0.0f, 1.0f + float(scene_.optics.speckle) * n);
+  }
   float glow_a_ = 0, halo_a_ = 0, veil_ = 0;
 };
 
