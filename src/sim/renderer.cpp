@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "seamtrack/geometry/pose.hpp"
 #include "seamtrack/sim/random.hpp"
@@ -82,12 +85,16 @@ Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
   glow_row_.assign(std::size_t(h_), 0.0f);
   halo_row_.assign(std::size_t(h_), 0.0f);
   noise_.resize(kNoiseTable);
+  speckle_.resize(kSpeckleTable);
   SplitMix rng(scene_.seed ^ 0x6e6f697365ull);
   for (std::size_t i = 0; i < kNoiseTable; i += 2) {
     const auto [a, b] = rng.gaussian_pair();
     noise_[i] = float(a);
     noise_[i + 1] = float(b);
   }
+  // Speckle: a small table (stays in cache) of 1 + c n, n ~ N(0, 1), cut at 0.
+  for (std::size_t i = 0; i < kSpeckleTable; ++i)
+    speckle_[i] = std::max(0.0f, 1.0f + float(scene_.optics.speckle) * noise_[(i * 7919) & (kNoiseTable - 1)]);
 }
 
 GroundTruth Renderer::make_ground_truth() const {
@@ -394,12 +401,15 @@ void Renderer::draw_row_gauss(int v, double u, double sigma, double peak) noexce
 void Renderer::draw_disc(const Vec2& c, double sigma, double peak) noexcept {
   const int u0 = std::max(0, int(std::floor(c.x() - 3 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(c.x() + 3 * sigma)));
   const int v0 = std::max(0, int(std::floor(c.y() - 3 * sigma))), v1 = std::min(h_ - 1, int(std::ceil(c.y() + 3 * sigma)));
-  for (int y = v0; y <= v1; ++y)
-    for (int x = u0; x <= u1; ++x) {
-      const double d2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
-      const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(x);
-      light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d2 / (sigma * sigma))));
-    }
+  if (u1 < u0 || v1 < v0 || u1 - u0 >= 64) return;
+  // Separable: exp(-(x^2 + y^2) / 2s^2) = exp(-x^2 / 2s^2) exp(-y^2 / 2s^2).
+  float gx[64];
+  for (int x = u0; x <= u1; ++x) gx[x - u0] = float(peak * std::exp(-0.5 * (x - c.x()) * (x - c.x()) / (sigma * sigma)));
+  for (int y = v0; y <= v1; ++y) {
+    const float gy = float(std::exp(-0.5 * (y - c.y()) * (y - c.y()) / (sigma * sigma)));
+    float* row = light_.data() + std::size_t(y) * std::size_t(w_);
+    for (int x = u0; x <= u1; ++x) row[x] = std::max(row[x], gx[x - u0] * gy);
+  }
 }
 
 void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
@@ -494,6 +504,26 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
   }
 }
 
+// Rounds and clips a row to 8 bits (the sensor saturates at 255). The compiler does
+// not vectorise the float clamp under IEEE rules, so SSE2 does it explicitly.
+static void to_grey(const float* acc, std::uint8_t* row, std::size_t w) noexcept {
+  std::size_t u = 0;
+#if defined(__SSE2__)
+  const __m128 lo = _mm_setzero_ps(), hi = _mm_set1_ps(255.0f);
+  for (; u + 16 <= w; u += 16) {
+    __m128i q[4];
+    for (int k = 0; k < 4; ++k)
+      q[k] = _mm_cvtps_epi32(_mm_min_ps(_mm_max_ps(_mm_loadu_ps(acc + u + 4 * std::size_t(k)), lo), hi));
+    const __m128i a = _mm_packs_epi32(q[0], q[1]), b = _mm_packs_epi32(q[2], q[3]);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + u), _mm_packus_epi16(a, b));
+  }
+#endif
+  for (; u < w; ++u) {
+    const float x = acc[u] > 0.0f ? acc[u] : 0.0f;
+    row[u] = std::uint8_t(std::lrint(x < 255.0f ? x : 255.0f));
+  }
+}
+
 void Renderer::compose(std::uint64_t seed, ImageView out) noexcept {
   const auto& o = scene_.optics;
   SplitMix rng(seed ^ 0x636f6d70ull);
@@ -515,12 +545,7 @@ void Renderer::compose(std::uint64_t seed, ImageView out) noexcept {
       const float* n2 = n1 + w;
       for (std::size_t u = 0; u < w; ++u) acc[u] += std::sqrt(std::max(acc[u], 0.0f) * shot) * n1[u] + read * n2[u];
     }
-    std::uint8_t* row = out.data + v * out.stride;
-    for (std::size_t u = 0; u < w; ++u) {
-      float x = acc[u] > 0.0f ? acc[u] : 0.0f;
-      x = x < 255.0f ? x : 255.0f;
-      row[u] = std::uint8_t(int(x + 0.5f));  // saturation: the sensor clips at 255
-    }
+    to_grey(acc, out.data + v * out.stride, w);
   }
 }
 

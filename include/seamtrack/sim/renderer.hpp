@@ -144,9 +144,11 @@ private:
   // Multiplicative speckle of one pixel, fixed within a frame (so overlapping legs agree).
   float speckle_at(std::size_t idx) const noexcept {
     if (scene_.optics.speckle <= 0) return 1.0f;
-    const float n = noise_[(idx * 0x9E3779B1u + speckle_seed_) & (noise_.size() - 1)];
-    return std::max(0.0f, 1.0f + float(scene_.optics.speckle) * n);
+    const std::uint32_t h = std::uint32_t(idx) * 0x9E3779B1u + speckle_seed_;
+    return speckle_[(h ^ (h >> 15)) & (kSpeckleTable - 1)];
   }
+  static constexpr std::size_t kSpeckleTable = std::size_t(1) << 16;
+  std::vector<float> speckle_;
   float glow_a_ = 0, halo_a_ = 0, veil_ = 0;
 };
 
