@@ -128,18 +128,18 @@ MotionSpec parse_motion(const Node& n) {
 // The realistic sensor: the figures measured on the real frames (docs/simulator.md).
 OpticsSpec realistic_optics() {
   OpticsSpec o;
-  o.fwhm_px = 5.2;
+  o.fwhm_px = 3.6;
   o.skew = 1.7;
-  o.peak = 330;
-  o.defocus_px_per_mm = 0.9;
+  o.peak = 260;
+  o.defocus_px_per_mm = 0.5;
   o.focus_offset = -4;
-  o.speckle = 0.3;
+  o.speckle = 0.2;
   o.background = 0;
   o.read_noise = 1.5;
   o.black_level = 4;
   o.shot_noise = 0.25;
-  o.ghost_ratio = 0.06;
-  o.ghost_offset_px = -16.5;
+  o.ghost_ratio = 0.07;
+  o.ghost_offset_px = -16.0;
   return o;
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/scene.hpp"
 
 namespace fs = std::filesystem;
@@ -33,15 +34,23 @@ TEST(BadScenes, EachFailsWithItsExactMessage) {
   EXPECT_GE(n, 20);
 }
 
-TEST(Scenes, EveryShippedSceneLoads) {
+// Every shipped scene loads and its first and last frames see the seam.
+TEST(Scenes, EveryShippedSceneRenders) {
   const fs::path dir = fs::path(SEAMTRACK_SOURCE_DIR) / "config/scenes";
   int n = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() != ".yaml") continue;
-    EXPECT_NO_THROW(sim::load_scene(entry.path().string())) << entry.path();
+    sim::Renderer r(sim::load_scene(entry.path().string()));
+    std::vector<std::uint8_t> px(std::size_t(r.width()) * std::size_t(r.height()));
+    auto gt = r.make_ground_truth();
+    for (std::uint64_t k : {std::uint64_t(0), std::uint64_t(r.scene().frames - 1)}) {
+      EXPECT_EQ(r.render_frame(k, {px.data(), r.width(), r.height(), r.width()}, gt), sim::RenderStatus::ok)
+          << entry.path() << " frame " << k;
+      EXPECT_TRUE(gt.seam_point.defined && gt.seam_point.in_image) << entry.path() << " frame " << k;
+    }
     ++n;
   }
-  EXPECT_GE(n, 1);
+  EXPECT_GE(n, 15);
 }
 
 TEST(Scenes, DefaultsAndUnits) {
