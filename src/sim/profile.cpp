@@ -64,21 +64,6 @@ bool Profile::blocked(const Vec2& p, const Vec2& q, std::size_t skip) const noex
   return false;
 }
 
-double Profile::cast(const Vec2& p, const Vec2& d, std::size_t skip, std::size_t& hit) const noexcept {
-  double best = -1;
-  for (std::size_t i = 0; i < size; ++i) {
-    if (i == skip) continue;
-    const auto& s = segments[i];
-    const Vec2 e = s.b - s.a;
-    const double den = cross(d, e);
-    if (den == 0) continue;
-    const Vec2 w = s.a - p;
-    const double t = cross(w, e) / den, u = cross(w, d) / den;
-    if (t > 1e-6 && u >= 0 && u <= 1 && (best < 0 || t < best)) best = t, hit = i;
-  }
-  return best;
-}
-
 namespace {
 
 // A V (walls at half the included angle from the vertical) from the left edge down

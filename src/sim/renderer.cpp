@@ -20,7 +20,7 @@ using geometry::Vec3;
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kMaxSamples = 16384;
-constexpr std::size_t kNoiseTable = std::size_t(1) << 20;
+constexpr std::size_t kNoiseTable = std::size_t(1) << 18;
 constexpr double kFwhmPerSigma = 2.3548200450309493;
 // Cross-section coordinates (right, up) of a world point in a seam frame.
 Vec2 local(const SeamFrame& f, const Vec3& p) noexcept {
@@ -205,6 +205,7 @@ void Renderer::sample_profile(const Profile& p) noexcept {
       sm.segment = std::uint16_t(i);
       sm.ok = false;
       sm.pixel = Vec2(-1e9, -1e9);
+      sm.profile = q;
       Hit hit{};
       if (!locate(q.x(), q.y(), s_guess, hit)) continue;
       s_guess = hit.s;
@@ -230,41 +231,55 @@ void Renderer::sample_profile(const Profile& p) noexcept {
 }
 
 void Renderer::add_reflections(const Profile& p) noexcept {
+  // The camera sees the stripe mirrored in the shiny groove walls: for a wall A and a
+  // lit stripe point Q, the mirror point M on A lies on the line from the camera's
+  // mirror image C' (across A's plane) to Q. M is imaged where A is, off the stripe,
+  // as a second, dimmer stripe (the reflections of the chapter's Fig. 7b).
   n_reflected_ = 0;
   const auto& rs = scene_.disturbances.reflection;
   if (!rs.enabled) return;
-  const Vec3 laser_w = w_T_c_ * laser_c_, cam_w = w_T_c_.translation();
-  for (std::size_t i = 0; i < n_samples_; ++i) {
-    const Sample& sm = samples_[i];
-    Sample& out = reflected_[n_reflected_];
-    out.ok = false;
-    out.segment = std::uint16_t(p.size + sm.segment);  // keeps runs apart from direct light
-    if (sm.ok && p.segments[sm.segment].specular) {
-      // Mirror the incoming laser ray in the cross-section and follow it to the next surface.
-      const SeamFrame f = path_.frame(sm.s);
-      const Vec2 q = local(f, sm.world), l = local(f, laser_w);
-      const Vec2 n2 = segment_normal(p.segments[sm.segment]);
-      const Vec2 din = (q - l).normalized(), dr = din - 2 * din.dot(n2) * n2;
-      std::size_t j = 0;
-      const double t = p.cast(q, dr, sm.segment, j);
-      if (t > 0) {
-        const Vec2 hit2 = q + t * dr;
-        const Vec3 world = f.point(hit2.x(), hit2.y());
-        const Vec3 nj = segment_normal(p.segments[j]).x() * f.right() + segment_normal(p.segments[j]).y() * f.up;
-        if (nj.dot(cam_w - world) > 0 && !p.blocked(hit2, local(f, cam_w), j)) {
-          if (auto px = sensor_.camera().project(c_T_w_ * world)) {
-            out.pixel = *px;
-            out.world = world;
-            out.s = sm.s;
-            out.sigma = sm.sigma * 1.3f;  // a mirror of a rough surface blurs
-            out.intensity = float(sm.intensity * rs.ratio * -dr.dot(segment_normal(p.segments[j])));
-            out.segment = std::uint16_t(p.size + j);
-            out.ok = out.intensity > 0;
-          }
-        }
-      }
+  const Vec3 cam_w = w_T_c_.translation();
+  const Vec2 cam2 = local(path_.frame(seam_s_), cam_w);  // for a quick 2-D rejection
+  for (std::size_t a = 0; a < p.size; ++a) {
+    const auto& mirror = p.segments[a];
+    const Vec2 e = mirror.b - mirror.a;
+    if (!mirror.specular || e.norm() < 1.0) continue;  // bead facets are too small to mirror a stripe
+    const Vec2 n2 = segment_normal(mirror);
+    for (std::size_t i = 0; i < n_samples_ && n_reflected_ < reflected_.size(); ++i) {
+      const Sample& q = samples_[i];
+      Sample& out = reflected_[n_reflected_++];
+      out.ok = false;
+      out.segment = std::uint16_t(p.size + a);
+      if (!q.ok || q.segment == a) continue;
+      // In the cross-section first (exact for a straight seam): Q in front of A, and the
+      // line from the mirrored camera to Q crossing A inside its extent.
+      if ((q.profile - mirror.a).dot(n2) <= 0) continue;
+      const Vec2 c2 = cam2 - 2 * (cam2 - mirror.a).dot(n2) * n2;
+      const double d0 = (c2 - mirror.a).dot(n2), d1 = (q.profile - mirror.a).dot(n2);
+      const double tc = (c2 + (q.profile - c2) * (d0 / (d0 - d1)) - mirror.a).dot(e) / e.squaredNorm();
+      if (!(tc > -0.05 && tc < 1.05)) continue;
+      const SeamFrame f = path_.frame(q.s);
+      const Vec3 n3 = n2.x() * f.right() + n2.y() * f.up;
+      const Vec3 a3 = f.point(mirror.a.x(), mirror.a.y());
+      if ((cam_w - a3).dot(n3) <= 0 || (q.world - a3).dot(n3) <= 0) continue;  // both in front of the mirror
+      const Vec3 cm = cam_w - 2 * (cam_w - a3).dot(n3) * n3;
+      const double den = (q.world - cm).dot(n3);
+      if (den == 0) continue;
+      const Vec3 m = cm + ((a3 - cm).dot(n3) / den) * (q.world - cm);
+      const Vec2 m2 = local(f, m);
+      const double t = (m2 - mirror.a).dot(e) / e.squaredNorm();
+      if (t <= 0.02 || t >= 0.98) continue;
+      if (p.blocked(m2, local(f, cam_w), a) || p.blocked(m2, local(f, q.world), a)) continue;
+      const auto px = sensor_.camera().project(c_T_w_ * m);
+      if (!px) continue;
+      out.pixel = *px;
+      out.world = m;
+      out.s = q.s;
+      out.sigma = q.sigma * 1.4f;  // a rough mirror blurs
+      out.intensity = float(q.intensity * rs.ratio);
+      out.ok = true;
     }
-    if (++n_reflected_ >= reflected_.size()) break;
+    if (n_reflected_ < reflected_.size()) reflected_[n_reflected_++].ok = false;  // ends this mirror's run
   }
 }
 

@@ -1,2 +1,2 @@
 seamtrack_tool(seam-render SOURCES main.cpp
-  DEPS seamtrack_sim CLI11::CLI11 OpenCV::core OpenCV::imgcodecs)
+  DEPS seamtrack_sim CLI11::CLI11 OpenCV::core OpenCV::imgproc OpenCV::imgcodecs)

@@ -17,7 +17,7 @@ std::string_view to_string(Feature f) noexcept;
 struct ProfileSegment {
   geometry::Vec2 a = geometry::Vec2::Zero(), b = geometry::Vec2::Zero();  // (y, z), mm
   float albedo = 1.0f;
-  bool specular = false;  // groove walls and beads mirror part of the stripe
+  bool specular = false;  // shiny: groove walls (mirror the stripe), beads, sheared edges
   std::uint16_t piece = 0;  // segments of one piece are connected end to start
 };
 
@@ -38,8 +38,6 @@ struct Profile {
   double surface_height(double y) const noexcept;
   // Does the open segment p->q cross any segment other than `skip`?
   bool blocked(const geometry::Vec2& p, const geometry::Vec2& q, std::size_t skip) const noexcept;
-  // First segment hit by the ray p + t d, t > 0 (not `skip`); returns t or a negative value.
-  double cast(const geometry::Vec2& p, const geometry::Vec2& d, std::size_t skip, std::size_t& hit) const noexcept;
 };
 
 // The cross-section at arc length s (gap and mismatch vary along the seam; the

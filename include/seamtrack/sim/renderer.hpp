@@ -89,6 +89,7 @@ private:
   struct Sample {
     geometry::Vec3 world;
     geometry::Vec2 pixel;
+    geometry::Vec2 profile;  // (y, z) in the cross-section
     float intensity;  // grey levels, before noise
     float sigma;      // stripe sigma, px
     double s;

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Regenerates the simulator images of docs/simulator.md from config/scenes.
+# usage: docs/images/make-images.sh [BUILD_DIR]   (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+bin=${1:-build}/bin/seam-render
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for s in v_groove butt lap fillet multi_pass flat step; do
+  "$bin" --scene config/scenes/$s.yaml --out "$tmp/$s" --frames 1 --annotate 2>/dev/null
+  "$bin" --scene config/scenes/${s}_welding.yaml --out "$tmp/${s}_welding" --frames 2 2>/dev/null
+  "$bin" montage --out docs/images/sim-$s.png --scale 0.4 --columns 3 \
+    "$tmp/$s/frame_000000.png" "$tmp/${s}_welding/frame_000001.png" "$tmp/$s/frame_000000_gt.png"
+done
+# Eq. (20): the minimum of two consecutive welding frames removes the spatter.
+"$bin" montage --out "$tmp/min.png" --scale 1 --minimum "$tmp/v_groove_welding/frame_00000"[01].png
+"$bin" montage --out docs/images/sim-min-of-two.png --scale 0.4 --columns 3 \
+  "$tmp/v_groove_welding/frame_000000.png" "$tmp/v_groove_welding/frame_000001.png" "$tmp/min.png"
+# Scrap in the groove (frame 15 = s 41 mm) and the realistic sensor mode (1536x1024).
+"$bin" --scene config/scenes/v_groove_scrap.yaml --out "$tmp/scrap" --frames 16 2>/dev/null
+"$bin" --scene config/scenes/v_groove_realistic.yaml --out "$tmp/real" --frames 1 2>/dev/null
+"$bin" montage --out docs/images/sim-scrap.png --scale 0.5 "$tmp/scrap/frame_000000.png" "$tmp/scrap/frame_000015.png"
+"$bin" montage --out docs/images/sim-realistic.png --scale 0.5 --columns 1 "$tmp/real/frame_000000.png"
+du -ch docs/images/*.png | tail -1
