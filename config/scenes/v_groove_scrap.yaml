@@ -1,5 +1,5 @@
 # V-groove with a piece of scrap lying in the seam at s = 40..46 mm (the gross error of
-# the chapter's experiment): the tracker must reject those frames. 3 frames per mm.
+# the chapter's experiment): the tracker must reject those frames. 2.5 frames per mm.
 name: v_groove_scrap
 seed: 3
 frames: 75
