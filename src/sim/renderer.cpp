@@ -271,7 +271,7 @@ void Renderer::add_reflections(const Profile& p) noexcept {
       if (t <= 0.02 || t >= 0.98) continue;
       if (p.blocked(m2, local(f, cam_w), a) || p.blocked(m2, local(f, q.world), a)) continue;
       const auto px = sensor_.camera().project(c_T_w_ * m);
-      if (!px) continue;
+      if (!px || far_outside(*px)) continue;
       out.pixel = *px;
       out.world = m;
       out.s = q.s;
@@ -414,6 +414,7 @@ void Renderer::draw_row_gauss(int v, double u, double sigma, double peak) noexce
 }
 
 void Renderer::draw_disc(const Vec2& c, double sigma, double peak) noexcept {
+  if (!(c.x() > -50 && c.x() < w_ + 50 && c.y() > -50 && c.y() < h_ + 50)) return;  // also keeps the int casts defined
   const int u0 = std::max(0, int(std::floor(c.x() - 3 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(c.x() + 3 * sigma)));
   const int v0 = std::max(0, int(std::floor(c.y() - 3 * sigma))), v1 = std::min(h_ - 1, int(std::ceil(c.y() + 3 * sigma)));
   if (u1 < u0 || v1 < v0 || u1 - u0 >= 64) return;
