@@ -302,7 +302,7 @@ void Renderer::ground_truth_line(GroundTruth& gt) noexcept {
     const auto& sa = profile_.segments[a.segment];
     const bool same_piece = sa.piece == profile_.segments[b.segment].piece;
     const double du = b.pixel.x() - a.pixel.x();
-    if (!same_piece || du == 0) continue;
+    if (!same_piece || du == 0 || far_outside(a.pixel) || far_outside(b.pixel)) continue;
     const int u0 = int(std::floor(std::min(a.pixel.x(), b.pixel.x()))) + 1;
     const int u1 = int(std::floor(std::max(a.pixel.x(), b.pixel.x())));
     for (int u = std::max(u0, 0); u <= std::min(u1, w_ - 1); ++u) {
