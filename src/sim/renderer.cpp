@@ -224,7 +224,7 @@ void Renderer::sample_profile(const Profile& p) noexcept {
       const double incidence = n3.dot(to_laser) / r;
       sm.intensity = float(o.peak * seg.albedo * dirt_factor(hit.s, q.x()) * incidence * (r0 / r) * atten);
       const double dz = o.defocus_px_per_mm * (pc.z() - nominal_depth_ - o.focus_offset);
-      sm.sigma = float(std::sqrt(sigma0 * sigma0 + dz * dz));
+      sm.sigma = float(std::sqrt(sigma0 * sigma0 + dz * dz + o.blur_px * o.blur_px));
       sm.ok = true;
     }
   }
@@ -512,7 +512,7 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
       const double bend = 0.02 * (2 * rng.uniform() - 1);
       Vec2 p = start, dd = dir;
       for (double t = 0; t < len; t += 0.5) {
-        draw_disc(p, 0.7, peak * (1 - 0.5 * t / len));
+        draw_disc(p, std::hypot(0.7, scene_.optics.blur_px), peak * (1 - 0.5 * t / len));
         dd = (dd + bend * Vec2(-dd.y(), dd.x())).normalized();
         p += 0.5 * dd;
       }
@@ -544,16 +544,16 @@ void Renderer::compose(std::uint64_t seed, ImageView out) noexcept {
   const auto& o = scene_.optics;
   SplitMix rng(seed ^ 0x636f6d70ull);
   const bool noisy = o.shot_noise > 0 || o.read_noise > 0, glow = glow_a_ > 0 || halo_a_ > 0;
-  const float shot = float(o.shot_noise), read = float(o.read_noise);
+  const float shot = float(o.shot_noise), read = float(o.read_noise), gain = float(o.gain);
   const std::size_t w = std::size_t(w_);
   float* acc = row_.data();
   // Straight loops over one row each, so the compiler vectorises them.
   for (int v = 0; v < h_; ++v) {
-    const float base = float(o.background + o.gradient_v * (v - h_ / 2.0) - o.black_level) + veil_;
+    const float base = float(o.background + o.gradient_v * (v - h_ / 2.0) - o.black_level) + gain * veil_;
     const float* light = light_.data() + std::size_t(v) * w;
-    for (std::size_t u = 0; u < w; ++u) acc[u] = base + ramp_[u] + light[u];
+    for (std::size_t u = 0; u < w; ++u) acc[u] = base + ramp_[u] + gain * light[u];
     if (glow) {
-      const float gr = glow_a_ * glow_row_[std::size_t(v)], hr = halo_a_ * halo_row_[std::size_t(v)];
+      const float gr = gain * glow_a_ * glow_row_[std::size_t(v)], hr = gain * halo_a_ * halo_row_[std::size_t(v)];
       for (std::size_t u = 0; u < w; ++u) acc[u] += gr * glow_col_[u] + hr * halo_col_[u];
     }
     if (noisy) {

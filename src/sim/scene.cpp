@@ -146,7 +146,7 @@ OpticsSpec realistic_optics() {
 OpticsSpec parse_optics(const Node& n) {
   n.expect_map().allow_only({"preset", "fwhm_px", "skew", "peak", "defocus_px_per_mm", "focus_offset", "speckle",
                              "background", "gradient", "shot_noise", "read_noise", "black_level", "ghost",
-                             "laser_origin"});
+                             "laser_origin", "blur_px", "gain"});
   OpticsSpec o;
   if (auto p = n.find("preset")) {
     const std::string s = p->as<std::string>();
@@ -159,6 +159,8 @@ OpticsSpec parse_optics(const Node& n) {
   o.defocus_px_per_mm = in(n, "defocus_px_per_mm", 0, 20, o.defocus_px_per_mm);
   o.focus_offset = in(n, "focus_offset", -500, 500, o.focus_offset);
   o.speckle = in(n, "speckle", 0, 2, o.speckle);
+  o.blur_px = in(n, "blur_px", 0, 30, o.blur_px);
+  o.gain = in(n, "gain", 0, 100, o.gain);
   o.background = in(n, "background", 0, 255, o.background);
   if (auto g = n.find("gradient")) {
     g->expect_sequence(2);

@@ -28,3 +28,15 @@ TEST(StripeStats, MeasuresWidthSaturationAndBackground) {
   EXPECT_GT(st.ghost_columns, 0.9);
   EXPECT_NEAR(st.ghost_offset, 16, 1.0);
 }
+
+// Camera blur adds in quadrature to the stripe width; gain scales the signal.
+TEST(StripeStats, BlurWidensAndGainScales) {
+  Renderer r = test::renderer("joint: {type: flat}\noptics: {fwhm_px: 3, peak: 200, blur_px: 2, gain: 0.5}\n");
+  auto f = test::render(r, r.pose_at(0));
+  const auto st = measure_stripe({f.pixels.data(), f.w, f.h, f.w});
+  const double sigma = std::sqrt(std::pow(3 / 2.3548, 2) + 4);
+  EXPECT_NEAR(st.fwhm_median, 2.3548 * sigma, 0.35);
+  int peak = 0;
+  for (auto p : f.pixels) peak = std::max(peak, int(p));
+  EXPECT_NEAR(peak, 100, 6);  // 200 x 0.5 (the plate sits a little off the nominal distance)
+}

@@ -68,6 +68,8 @@ struct OpticsSpec {
   double skew = 1.0;          // far-side / near-side width (1: symmetric Gaussian)
   double peak = 200.0;        // grey level at normal incidence, nominal distance, reflectance 1
   double defocus_px_per_mm = 0;  // extra blur sigma per mm away from the focus distance
+  double blur_px = 0;         // camera blur sigma (adds in quadrature to every drawn width)
+  double gain = 1.0;          // camera gain on all collected light (before noise and clipping)
   double focus_offset = 0;    // mm beyond the nominal stripe distance that is in focus
   double speckle = 0;         // multiplicative speckle contrast (std/mean)
   double background = 0;      // grey level
