@@ -1,4 +1,7 @@
 // render() runs in the closed loop: it must not allocate after construction.
+// The counting operator new/delete pair malloc/free; GCC (with sanitizers) sees the
+// inlined pair across gtest's `new` and warns of a mismatch that is not there.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include <gtest/gtest.h>
 
 #include <atomic>
