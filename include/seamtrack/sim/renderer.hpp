@@ -89,6 +89,7 @@ private:
   struct Sample {
     geometry::Vec3 world;
     geometry::Vec2 pixel;
+    geometry::Vec2 profile;  // (y, z) in the cross-section
     float intensity;  // grey levels, before noise
     float sigma;      // stripe sigma, px
     double s;
@@ -98,9 +99,11 @@ private:
   struct Hit {        // where a profile point (y, z) meets the laser plane
     double s;
     geometry::Vec3 world;
+    SeamFrame frame;  // the seam frame at s
   };
 
   bool locate(double y, double z, double s_guess, Hit& hit) const noexcept;
+  bool far_outside(const geometry::Vec2& px) const noexcept;
   double find_crossing(double s_guess) const noexcept;
   void fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept;
   bool sees(const Profile& p, const Hit& hit, double y, double z, std::size_t seg, bool laser) const noexcept;
@@ -138,6 +141,15 @@ private:
   std::uint32_t speckle_seed_ = 0;
   std::vector<float> glow_col_, glow_row_, halo_col_, halo_row_;
   std::vector<float> noise_;      // N(0,1) table, drawn from by per-row offsets
+  std::vector<float> row_, ramp_; // one row being composed; the background's u gradient
+  // Multiplicative speckle of one pixel, fixed within a frame (so overlapping legs agree).
+  float speckle_at(std::size_t idx) const noexcept {
+    if (scene_.optics.speckle <= 0) return 1.0f;
+    const std::uint32_t h = std::uint32_t(idx) * 0x9E3779B1u + speckle_seed_;
+    return speckle_[(h ^ (h >> 15)) & (kSpeckleTable - 1)];
+  }
+  static constexpr std::size_t kSpeckleTable = std::size_t(1) << 16;
+  std::vector<float> speckle_;
   float glow_a_ = 0, halo_a_ = 0, veil_ = 0;
 };
 
