@@ -53,6 +53,7 @@ Pipeline::Pipeline(const config::VisionConfig& vision, const config::SensorConfi
   band_threshold_.assign(bands, 0);
   histogram_.assign(bands * kLevels, 0);
   column_.assign(h, 0);
+  current_.assign(h, 0);
   smooth_.assign(h, 0);
   radius_ = gaussian_kernel(cfg_.preprocess.smooth_sigma, taps_);
   for (auto* v : {&px_, &py_, &mx_, &my_, &hx_, &hy_, &fy_, &dev_, &d2_, &tx_, &ty_, &work_}) v->assign(w, 0);
@@ -89,13 +90,16 @@ const std::uint8_t* Pipeline::prev_row(int row) const noexcept {
 void Pipeline::gather_column(const ImageView& f, int col, int lo, int hi) noexcept {
   const std::uint8_t* p = f.data + uz(lo) * f.stride + uz(col);
   std::uint8_t* out = column_.data();
+  std::uint8_t* cur = current_.data();
   // Rows with a previous frame take the temporal minimum (20); the others are copied.
   const int m0 = use_min_ ? std::max(lo, prev_y0_) : hi + 1, m1 = use_min_ ? std::min(hi, prev_y1_) : hi;
   int r = lo;
-  for (; r <= hi && r < m0; ++r, p += f.stride) *out++ = *p;
-  const std::uint8_t* q = prev_.data() + uz(r) * uz(width_) + uz(col);
-  for (; r <= m1; ++r, p += f.stride, q += width_) *out++ = std::min(*p, *q);
-  for (; r <= hi; ++r, p += f.stride) *out++ = *p;
+  for (; r <= hi && r < m0; ++r, p += f.stride) *out++ = *cur++ = *p;
+  if (r <= m1) {
+    const std::uint8_t* q = prev_.data() + uz(r) * uz(width_) + uz(col);
+    for (; r <= m1; ++r, p += f.stride, q += width_) *cur++ = *p, *out++ = std::min(*p, *q);
+  }
+  for (; r <= hi; ++r, p += f.stride) *out++ = *cur++ = *p;
 }
 
 std::uint8_t Pipeline::pixel(const ImageView& f, int row, int col) const noexcept {
@@ -122,6 +126,7 @@ void Pipeline::process(const ImageView& f, FrameResult& out) noexcept {
     return;
   }
   const bool roi = cfg_.roi.enabled && roi_valid_;
+  out.stage_us = {};
   run(f, roi, out);
   if (roi && (out.status == Status::no_stripe || out.status == Status::no_features)) {
     run(f, false, out);  // the ROI lost the stripe: search the whole frame
@@ -141,8 +146,23 @@ void Pipeline::run(const ImageView& f, bool use_roi, FrameResult& out) noexcept 
   out.has_main_line = false;
   out.gap_mm = out.mismatch_mm = out.area_mm2 = kNaN;
   out.joint = cfg_.joint;
-  if (!preprocess(f, use_roi, out)) return;
-  if (!extract_centre(f, use_roi, out)) return;
+  using clock = std::chrono::steady_clock;
+  auto t = clock::now();
+  auto lap = [&](int stage) {
+    const auto now = clock::now();
+    out.stage_us[stage] += std::chrono::duration<double, std::micro>(now - t).count();
+    t = now;
+  };
+  const bool pre = preprocess(f, use_roi, out);
+  lap(0);
+  if (!pre) return;
+  const bool centre = extract_centre(f, use_roi, out);
+  lap(1);
+  if (!centre) return;
+  struct Lap {  // features, on every return path
+    decltype(lap)& l;
+    ~Lap() { l(2); }
+  } feature_lap{lap};
   VisionMethod m = cfg_.method;
   if (m == VisionMethod::automatic)
     m = cfg_.joint == JointType::multi_pass ? VisionMethod::geometric_centre : VisionMethod::second_difference;
@@ -201,7 +221,15 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
       sum += vs;
       count += uz(nv);
     }
-    row_profile_[uz(r)] = vs;
+    // Row intensity for (31), as narrow-peak excess over the pixels `step` rows
+    // above and below: the stripe counts, broad arc glow and background do not.
+    std::int32_t peak_sum = 0;
+    if (r - step >= y0 && r + step <= y1) {
+      const std::uint8_t* up = cur - uz(step) * f.stride;
+      const std::uint8_t* dn = cur + uz(step) * f.stride;
+      for (int c = gx0; c <= x1; c += step) peak_sum += std::max(0, cur[c] - std::max(up[c], dn[c]));
+    }
+    row_profile_[uz(r)] = peak_sum;
     row_max_[uz(r)] = vmax;
   }
   if (count == 0) {
@@ -221,8 +249,6 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
     out.status = Status::no_stripe, out.reason = "nothing brighter than background + T1";
     return false;
   }
-  // Row intensity above background on the vertical lines (31).
-  for (int r = y0; r <= y1; ++r) row_profile_[uz(r)] -= background_ * nv;
   box_x0_ = std::max(x0, hx0 - step), box_x1_ = std::min(x1, hx1 + step);
   box_y0_ = std::max(y0, hy0 - pc.margin_px), box_y1_ = std::min(y1, hy1 + pc.margin_px);
   if (pc.seam_area) {
@@ -286,7 +312,7 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     const int n = hi - lo + 1;
     gather_column(f, c, lo, hi);
     const ColumnPeak pk =
-        find_column_peak({column_.data(), uz(n)}, band_threshold_[uz(c / cfg_.preprocess.band_width)],
+        find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)}, band_threshold_[uz(c / cfg_.preprocess.band_width)],
                          static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
                          {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
     if (!pk.found) continue;
@@ -306,6 +332,7 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   neighbour_criterion(cl, sc.neighbour_window, sc.neighbour_max_jump_px);
+  if (sc.steger) steger_refine(f, cl);
   interpolate_gaps(cl, sc.max_interpolation_gap_px);
   // Point arrays: measured centres for fits; centre and middle line incl. interpolation.
   n_points_ = n_mid_ = 0;
@@ -327,6 +354,28 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   return true;
+}
+
+// Where the stripe is wide (speckle, defocus) or steep, a column cut is a poor
+// cross-section: Steger's ridge point, along the stripe's normal, replaces the centroid.
+void Pipeline::steger_refine(const ImageView& f, CentreLine& cl) const noexcept {
+  const auto& sc = cfg_.stripe;
+  for (int c = cl.first + 2; c <= cl.last - 2; ++c) {
+    const auto ci = uz(c);
+    if (cl.state[ci] != CentreState::measured) continue;
+    const auto a = uz(c - 2), b = uz(c + 2);
+    const bool slope_known = cl.state[a] == CentreState::measured && cl.state[b] == CentreState::measured;
+    const double slope = slope_known ? std::abs(cl.v[b] - cl.v[a]) / 4.0 : 0.0;
+    const double width = cl.lower[ci] - cl.upper[ci];
+    if (width <= sc.steger_wide_px && slope <= sc.steger_steep_slope) continue;
+    const double sigma = std::clamp(width / (2 * std::sqrt(3.0)) / std::sqrt(1 + slope * slope), 1.0, 5.0);
+    RidgePoint rp;
+    if (!steger_point(f.data, f.stride, width_, height_, static_cast<int>(std::lround(cl.v[ci])), c, sigma, rp))
+      continue;
+    if (std::hypot(rp.u - c, rp.v - cl.v[ci]) > 1.5) continue;  // not this stripe's ridge
+    cl.u[ci] = static_cast<float>(rp.u);
+    cl.v[ci] = static_cast<float>(rp.v);
+  }
 }
 
 // Hotelling (23)-(25), then the Hough main line (28) in the transformed frame,
@@ -515,7 +564,7 @@ double Pipeline::segment_end(const ImageView& f, const Line2& line, int from_col
     const int r0 = static_cast<int>(std::lround(v));
     double best = 0;
     for (int r = std::max(0, r0 - 2); r <= std::min(height_ - 1, r0 + 2); ++r)
-      best = std::max(best, pixel(f, r, c) - background);
+      best = std::max(best, f.at(r, c) - background);  // the current frame: (20) erodes a moving end
     return best;
   };
   double ref[9];
@@ -577,19 +626,29 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       const double conf = 1.0 / (1.0 + (lines[0].rms + lines[1].rms) / fc.ransac_inlier_px);
       main_ = lines[0].inliers >= lines[1].inliers ? lines[0] : lines[1];
       out.main_line = main_, out.has_main_line = true;
+      const auto ha = sensor_.pixel_to_camera(a), hb = sensor_.pixel_to_camera(b);
+      if (!ha || !hb) return fail("the stripe ends do not triangulate");
       if (joint == JointType::butt) {
         if (b.x() <= a.x()) return fail("butt: the stripe pieces overlap, no gap");
         add(FeatureName::left_edge, a, conf);
         add(FeatureName::right_edge, b, conf);
-        out.seam.uv = 0.5 * (a + b);
+        // The middle of the gap in 3-D (the image midpoint is off by perspective).
+        const auto mid = sensor_.camera_to_pixel(0.5 * (ha.point + hb.point));
+        out.seam.uv = mid ? *mid : 0.5 * (a + b);
       } else {
-        // Lap with the step face unseen: the nearer piece is the upper plate.
-        const auto ha = sensor_.pixel_to_camera(a), hb = sensor_.pixel_to_camera(b);
-        if (!ha || !hb) return fail("lap: the stripe ends do not triangulate");
+        // Lap with the step face unseen: the nearer piece is the upper plate; the
+        // inner corner lies under its edge, square to the lower plate.
         const bool a_upper = ha.point.norm() < hb.point.norm();
+        const Vec3 e = a_upper ? ha.point : hb.point;
+        const Line2& lower = lines[a_upper ? 1 : 0];
+        const auto l0 = sensor_.pixel_to_camera(lower.at(-50)), l1 = sensor_.pixel_to_camera(lower.at(50));
+        if (!l0 || !l1) return fail("lap: the lower plate does not triangulate");
+        const Vec3 d = (l1.point - l0.point).normalized();
+        const auto root = sensor_.camera_to_pixel(l0.point + d * d.dot(e - l0.point));
+        if (!root) return fail("lap: the inner corner does not project");
         add(FeatureName::edge, a_upper ? a : b, conf);
-        add(FeatureName::root, a_upper ? b : a, 0.7 * conf);  // the inner corner itself is hidden
-        out.seam.uv = out.features[1].uv;
+        add(FeatureName::root, *root, 0.8 * conf);  // hidden under the edge: inferred
+        out.seam.uv = *root;
       }
       measure(lines, out);
       return true;

@@ -27,33 +27,39 @@ int gaussian_kernel(double sigma, std::span<float> taps) noexcept {
   return r;
 }
 
-ColumnPeak find_column_peak(std::span<const std::uint8_t> col, float threshold, float background,
+ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const std::uint8_t> measure, float threshold, float background,
                             float centroid_level, int max_width, std::span<const float> taps, int radius,
                             std::span<float> scratch) noexcept {
   ColumnPeak out;
   const int n = static_cast<int>(col.size());
   const int t = static_cast<int>(threshold);
   // Runs above the threshold; a one-pixel dip (speckle) does not split a run.
+  // Runs wider than max_width are glare (arc glow, reflections): never the main peak.
   int best_start = -1, best_end = -1, start = -1, last_above = -2;
   long area = 0, best_area = 0;
+  bool wide = false;
+  auto close_run = [&] {
+    if (start < 0) return;
+    if (last_above - start + 1 > max_width) wide = true;
+    else if (area > best_area) best_area = area, best_start = start, best_end = last_above;
+  };
   for (int i = 0; i < n; ++i) {
     const int g = col[static_cast<std::size_t>(i)];
     if (g > t) {
       if (i - last_above > 2) {
-        if (start >= 0 && area > best_area) best_area = area, best_start = start, best_end = last_above;
+        close_run();
         start = i, area = 0;
       }
       area += g - t;
       last_above = i;
     }
   }
-  if (start >= 0 && area > best_area) best_area = area, best_start = start, best_end = last_above;
-  if (best_start < 0) return out;
-  out.width = best_end - best_start + 1;
-  if (out.width > max_width) {
-    out.too_wide = true;
+  close_run();
+  if (best_start < 0) {
+    out.too_wide = wide;
     return out;
   }
+  out.width = best_end - best_start + 1;
   // Smooth only around the main peak.
   const int pad = radius + 2 + out.width;
   const int lo = std::max(0, best_start - pad), hi = std::min(n - 1, best_end + pad);
@@ -62,12 +68,12 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, float threshold, 
     float acc = 0;
     for (int k = -radius; k <= radius; ++k) {
       const int j = std::clamp(i + k, 0, n - 1);
-      acc += taps[static_cast<std::size_t>(k + radius)] * col[static_cast<std::size_t>(j)];
+      acc += taps[static_cast<std::size_t>(k + radius)] * measure[static_cast<std::size_t>(j)];
     }
     s[i] = acc;
   }
   int peak = best_start;
-  for (int i = best_start; i <= best_end; ++i)
+  for (int i = std::max(lo, best_start - 2); i <= std::min(hi, best_end + 2); ++i)
     if (s[i] > s[peak]) peak = i;
   out.amplitude = s[peak] - background;
   if (out.amplitude <= 0) return out;
@@ -137,6 +143,63 @@ void interpolate_gaps(CentreLine& line, int max_gap) noexcept {
     }
     prev = c;
   }
+}
+
+}  // namespace seamtrack::vision
+
+namespace seamtrack::vision {
+
+bool steger_point(const std::uint8_t* data, std::size_t stride, int width, int height, int row, int col,
+                  double sigma, RidgePoint& out) noexcept {
+  const int r = std::min(15, static_cast<int>(std::ceil(3 * sigma)));
+  // 1-D Gaussian and its first two derivatives.
+  double g0[31], g1[31], g2[31];
+  const double s2 = sigma * sigma;
+  double norm = 0;
+  for (int k = -r; k <= r; ++k) norm += std::exp(-0.5 * k * k / s2);
+  for (int k = -r; k <= r; ++k) {
+    const double g = std::exp(-0.5 * k * k / s2) / norm;
+    g0[k + r] = g;
+    g1[k + r] = k / s2 * g;  // applied as a correlation below, hence +k: d/dx of the image
+    g2[k + r] = (k * k / s2 - 1) / s2 * g;
+  }
+  int y = row, x = col;
+  for (int iter = 0; iter < 3; ++iter) {
+    if (y - r < 0 || y + r >= height || x - r < 0 || x + r >= width) return false;
+    // Row-wise responses first (separable): for each window row, sum along x.
+    double rx0[31], rx1[31], rx2[31];
+    for (int dy = -r; dy <= r; ++dy) {
+      const std::uint8_t* p = data + static_cast<std::size_t>(y + dy) * stride + static_cast<std::size_t>(x - r);
+      double a0 = 0, a1 = 0, a2 = 0;
+      for (int dx = 0; dx <= 2 * r; ++dx) a0 += g0[dx] * p[dx], a1 += g1[dx] * p[dx], a2 += g2[dx] * p[dx];
+      rx0[dy + r] = a0, rx1[dy + r] = a1, rx2[dy + r] = a2;
+    }
+    double gx = 0, gy = 0, gxx = 0, gxy = 0, gyy = 0;
+    for (int k = 0; k <= 2 * r; ++k) {
+      gx += g0[k] * rx1[k], gy += g1[k] * rx0[k];
+      gxx += g0[k] * rx2[k], gyy += g2[k] * rx0[k], gxy += g1[k] * rx1[k];
+    }
+    // The eigenvalue of larger magnitude and its eigenvector.
+    const double tr = gxx + gyy, det = gxx * gyy - gxy * gxy;
+    const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+    const double l1 = 0.5 * tr + disc, l2 = 0.5 * tr - disc;
+    const double lambda = std::abs(l1) > std::abs(l2) ? l1 : l2;
+    if (lambda >= 0) return false;  // a valley or flat: no bright ridge
+    double nx = gxy, ny = lambda - gxx;
+    if (std::abs(nx) + std::abs(ny) < 1e-12) nx = lambda - gyy, ny = gxy;
+    const double nn = std::hypot(nx, ny);
+    if (nn < 1e-12) return false;
+    nx /= nn, ny /= nn;
+    const double t = -(nx * gx + ny * gy) / lambda;
+    const double ox = t * nx, oy = t * ny;
+    if (std::abs(ox) <= 0.5 && std::abs(oy) <= 0.5) {
+      out.u = x + ox, out.v = y + oy, out.strength = -lambda;
+      return true;
+    }
+    x += ox > 0.5 ? 1 : ox < -0.5 ? -1 : 0;
+    y += oy > 0.5 ? 1 : oy < -0.5 ? -1 : 0;
+  }
+  return false;
 }
 
 }  // namespace seamtrack::vision

@@ -24,7 +24,7 @@ struct Peak {
   std::vector<float> scratch = std::vector<float>(200);
   Peak() { radius = gaussian_kernel(1.2, taps); }
   ColumnPeak operator()(const std::vector<std::uint8_t>& c, float t = 60, float bg = 20, int max_width = 40) {
-    return find_column_peak(c, t, bg, 0.3f, max_width, {taps, static_cast<std::size_t>(2 * radius + 1)}, radius,
+    return find_column_peak(c, c, t, bg, 0.3f, max_width, {taps, static_cast<std::size_t>(2 * radius + 1)}, radius,
                             scratch);
   }
 };
@@ -125,4 +125,37 @@ TEST(InterpolateGaps, FillsShortGapsAndKeepsLongOnes) {
   EXPECT_FLOAT_EQ(l.v[2], 12.f);
   EXPECT_FLOAT_EQ(l.v[3], 13.f);
   for (int i = 6; i <= 12; ++i) EXPECT_EQ(l.state[static_cast<std::size_t>(i)], CentreState::none) << i;
+}
+
+TEST(Steger, RidgePointOfASlantedGaussianLine) {
+  // A bright line v = 20.3 + 0.5 (u - 20), Gaussian cross-section sigma 2 along its normal.
+  const int w = 41, h = 41;
+  std::vector<std::uint8_t> img(static_cast<std::size_t>(w * h));
+  const double s = 0.5, k = 1 / std::sqrt(1 + s * s);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double d = ((y - 20.3) - s * (x - 20)) * k;
+      img[static_cast<std::size_t>(y * w + x)] = static_cast<std::uint8_t>(std::lround(20 + 200 * std::exp(-0.5 * d * d / 4)));
+    }
+  RidgePoint p;
+  ASSERT_TRUE(steger_point(img.data(), w, w, h, 20, 20, 2.0, p));
+  // On the line within quantisation, and found by moving along the normal.
+  EXPECT_NEAR((p.v - 20.3) - s * (p.u - 20), 0, 0.03);
+  EXPECT_GT(p.strength, 0);
+  // A dark image has no ridge.
+  std::vector<std::uint8_t> flat(static_cast<std::size_t>(w * h), 50);
+  EXPECT_FALSE(steger_point(flat.data(), w, w, h, 20, 20, 2.0, p));
+}
+
+TEST(ColumnPeak, DetectsOnTheMinimumButMeasuresTheCurrentFrame) {
+  Peak peak;
+  // The minimum of two frames of a stripe moving by 1 px sits half-way; the centre
+  // must come from the current frame.
+  const auto now = gaussian_column(80, 40.6, 1.5, 180, 20), before = gaussian_column(80, 39.6, 1.5, 180, 20);
+  std::vector<std::uint8_t> mn(80);
+  for (std::size_t i = 0; i < 80; ++i) mn[i] = std::min(now[i], before[i]);
+  const auto p = find_column_peak(mn, now, 60, 20, 0.3f, 40, {peak.taps, static_cast<std::size_t>(2 * peak.radius + 1)},
+                                  peak.radius, peak.scratch);
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.centre, 40.6, 0.03);
 }

@@ -53,6 +53,7 @@ private:
   void run(const ImageView& f, bool use_roi, FrameResult& out) noexcept;
   bool preprocess(const ImageView& f, bool use_roi, FrameResult& out) noexcept;
   bool extract_centre(const ImageView& f, bool use_roi, FrameResult& out) noexcept;
+  void steger_refine(const ImageView& f, CentreLine& cl) const noexcept;
   bool features(const ImageView& f, VisionMethod method, FrameResult& out) noexcept;
   bool main_line(std::size_t n, const double* x, const double* y, Line2& line) noexcept;
   bool second_difference_corners(FrameResult& out) noexcept;
@@ -93,7 +94,7 @@ private:
   std::vector<std::int32_t> histogram_;  // bands x 26 levels (21)
 
   // Column work buffers.
-  std::vector<std::uint8_t> column_;
+  std::vector<std::uint8_t> column_, current_;  // one column: temporal minimum, current frame
   std::vector<float> smooth_;
   float taps_[31] = {};
   int radius_ = 0;

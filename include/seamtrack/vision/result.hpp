@@ -69,6 +69,8 @@ struct FrameResult {
   double background = 0;         // B of (18)
   double gate_jump_px = 0;       // distance from the track when gated
   double time_us = 0;
+  // preprocessing (18)-(22)/(31), column centres (§5.1.2, Steger), features + 3-D, in µs.
+  std::array<double, 3> stage_us{};
   CentreLine centre;
 
   bool ok() const noexcept { return status == Status::ok; }

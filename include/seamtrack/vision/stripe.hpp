@@ -23,8 +23,12 @@ struct ColumnPeak {
 // Normalised Gaussian taps, radius ceil(3 sigma) (at most 15): returns the radius.
 int gaussian_kernel(double sigma, std::span<float> taps) noexcept;
 
-// One column profile (rows of the search window). scratch holds at least col.size() floats.
-ColumnPeak find_column_peak(std::span<const std::uint8_t> col, float threshold, float background,
+// One column profile (rows of the search window). The main peak is chosen on
+// `col` (the temporal minimum (20), steady against arc and spatter); the centre
+// and edges are measured on `measure` (the current frame: the minimum of a moving
+// stripe lags by half its motion). Pass the same column twice without (20).
+// scratch holds at least col.size() floats.
+ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const std::uint8_t> measure, float threshold, float background,
                             float centroid_level, int max_width, std::span<const float> taps, int radius,
                             std::span<float> scratch) noexcept;
 
@@ -34,5 +38,21 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
 
 // Fills gaps of at most max_gap columns between measured points linearly.
 void interpolate_gaps(CentreLine& line, int max_gap) noexcept;
+
+}  // namespace seamtrack::vision
+
+namespace seamtrack::vision {
+
+// Steger's ridge point near pixel (row, col) of an 8-bit image: Gaussian
+// derivatives at scale sigma, the Hessian's strongest (negative) curvature
+// direction n, and the sub-pixel offset t = -(n . grad) / (n^T H n) along it.
+// Moves to the neighbouring pixel up to twice when |t n| leaves the pixel.
+// Returns false when there is no bright ridge there.
+struct RidgePoint {
+  double u = 0, v = 0;
+  double strength = 0;  // -lambda, grey levels per px^2
+};
+bool steger_point(const std::uint8_t* data, std::size_t stride, int width, int height, int row, int col,
+                  double sigma, RidgePoint& out) noexcept;
 
 }  // namespace seamtrack::vision

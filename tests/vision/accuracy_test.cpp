@@ -1,0 +1,114 @@
+// Accuracy against the simulator's ground truth (issue 4, item 7): per joint type
+// and disturbance level, over a drifting sequence. Prints the table of docs/vision.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "seamtrack/sim/scene.hpp"
+#include "seamtrack/vision/pipeline.hpp"
+#include "sim_frames.hpp"
+
+using namespace seamtrack;
+using config::JointType;
+using test::Disturbance;
+
+namespace {
+
+struct Stats {
+  int frames = 0, visible = 0, detected = 0, false_features = 0;
+  double sum2 = 0, max = 0, sum2_mm = 0;
+  int n = 0;
+  double rms() const { return n ? std::sqrt(sum2 / n) : NAN; }
+  double rms_mm() const { return n ? std::sqrt(sum2_mm / n) : NAN; }
+};
+
+Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod method = config::VisionMethod::automatic) {
+  const sim::Scene scene = sim::parse_scene(test::scene_yaml(joint, d), "vision-test.yaml");
+  sim::Renderer renderer(scene);
+  sim::GroundTruth gt = renderer.make_ground_truth();
+  config::VisionConfig vc;
+  vc.joint = joint;
+  vc.method = method;
+  vision::Pipeline pipeline(vc, scene.sensor);
+  vision::FrameResult r = pipeline.make_result();
+  cv::Mat frame(renderer.height(), renderer.width(), CV_8UC1);
+  Stats s;
+  for (int k = 0; k < frames; ++k) {
+    const auto st = renderer.render_frame(static_cast<std::uint64_t>(k), {frame.data, frame.cols, frame.rows,
+                                                                          static_cast<std::ptrdiff_t>(frame.step)}, gt);
+    EXPECT_EQ(st, sim::RenderStatus::ok);
+    pipeline.process(frame, r);
+    ++s.frames;
+    const auto& sp = gt.seam_point;
+    // The seam point itself may be unlit (a gap, a hidden corner, the centre foot): the frame counts as
+    // "stripe visible" when the renderer drew the stripe over the joint.
+    const bool visible = sp.defined && sp.in_image;
+    if (!visible) {
+      s.false_features += r.ok();
+      continue;
+    }
+    ++s.visible;
+    if (!r.ok()) continue;
+    ++s.detected;
+    const double e = (r.seam.uv - sp.pixel).norm();
+    s.sum2 += e * e, s.max = std::max(s.max, e), ++s.n;
+    const double emm = (r.seam.xyz - sp.camera).norm();
+    s.sum2_mm += emm * emm;
+  }
+  std::printf("| %-10s | %-22s | %-17s | %4d | %4d | %5.1f %% | %6.3f | %6.3f | %7.4f |\n",
+              std::string(config::to_string(joint)).c_str(), test::to_string(d),
+              std::string(config::to_string(method)).c_str(), s.frames, s.visible,
+              s.visible ? 100.0 * s.detected / s.visible : 0.0, s.rms(), s.max, s.rms_mm());
+  return s;
+}
+
+constexpr int kFrames = 60;
+
+}  // namespace
+
+class Accuracy : public ::testing::TestWithParam<JointType> {};
+
+TEST_P(Accuracy, CleanFrames) {
+  const Stats s = run(GetParam(), Disturbance::clean, kFrames);
+  ASSERT_GT(s.visible, kFrames / 2);
+  EXPECT_GE(s.detected, 0.99 * s.visible);
+  EXPECT_LE(s.rms(), 0.3);
+  EXPECT_LE(s.max, 1.0);
+  EXPECT_LE(s.rms_mm(), 0.05);
+  EXPECT_EQ(s.false_features, 0);
+}
+
+TEST_P(Accuracy, ArcSpatterReflections) {
+  const Stats s = run(GetParam(), Disturbance::welding, kFrames);
+  ASSERT_GT(s.visible, kFrames / 2);
+  EXPECT_GE(s.detected, 0.99 * s.visible);
+  EXPECT_LE(s.rms(), 1.0);
+  EXPECT_EQ(s.false_features, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Joints, Accuracy,
+                         ::testing::Values(JointType::v_groove, JointType::butt, JointType::lap, JointType::fillet,
+                                           JointType::multi_pass),
+                         [](const auto& param_info) {
+                           std::string n(config::to_string(param_info.param));
+                           for (auto& ch : n) ch = ch == '-' ? '_' : ch;
+                           return n;
+                         });
+
+TEST(Accuracy, GeometricCentreOnAVGroove) {
+  const Stats s = run(JointType::v_groove, Disturbance::clean, kFrames, config::VisionMethod::geometric_centre);
+  EXPECT_GE(s.detected, 0.99 * s.visible);
+  EXPECT_LE(s.rms(), 0.5);
+}
+
+TEST(Accuracy, RealisticOptics) {
+  // Reported, not a target of the issue: the realistic preset (speckle, wide skewed stripe, ghost).
+  for (JointType j : {JointType::v_groove, JointType::fillet}) {
+    const Stats s = run(j, Disturbance::realistic, kFrames);
+    EXPECT_GE(s.detected, 0.9 * s.visible) << config::to_string(j);
+  }
+}

@@ -1,0 +1,52 @@
+// Item 5: no allocation per frame after warm-up, over 1000 simulator frames, and
+// deterministic results.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "alloc_counter.hpp"
+#include "seamtrack/sim/scene.hpp"
+#include "seamtrack/vision/pipeline.hpp"
+#include "sim_frames.hpp"
+
+using namespace seamtrack;
+
+TEST(PipelineSim, NoAllocationOver1000FramesAndDeterministic) {
+  for (auto method : {config::VisionMethod::second_difference, config::VisionMethod::geometric_centre}) {
+    const sim::Scene scene = sim::parse_scene(test::scene_yaml(config::JointType::v_groove, test::Disturbance::welding),
+                                              "vision-test.yaml");
+    sim::Renderer renderer(scene);
+    sim::GroundTruth gt = renderer.make_ground_truth();
+    std::vector<cv::Mat> frames;
+    for (int k = 0; k < 50; ++k) {
+      frames.emplace_back(renderer.height(), renderer.width(), CV_8UC1);
+      cv::Mat& f = frames.back();
+      renderer.render_frame(static_cast<std::uint64_t>(k), {f.data, f.cols, f.rows, static_cast<std::ptrdiff_t>(f.step)}, gt);
+    }
+    config::VisionConfig vc;
+    vc.method = method;
+    vision::Pipeline a(vc, scene.sensor), b(vc, scene.sensor);
+    vision::FrameResult ra = a.make_result(), rb = b.make_result();
+    a.process(frames[0], ra);  // warm-up
+    std::size_t allocations = 0;
+    int ok = 0;
+    {
+      test::AllocationScope scope;
+      for (int i = 0; i < 1000; ++i) {
+        a.process(frames[static_cast<std::size_t>(i % 50)], ra);
+        ok += ra.ok();
+      }
+      allocations = scope.count();
+    }
+    EXPECT_EQ(allocations, 0u) << config::to_string(method);
+    EXPECT_GT(ok, 900) << config::to_string(method);
+    // Same frames in the same order: the same results, bit for bit.
+    b.process(frames[0], rb);
+    for (int i = 0; i < 1000; ++i) b.process(frames[static_cast<std::size_t>(i % 50)], rb);
+    EXPECT_EQ(ra.status, rb.status);
+    EXPECT_EQ(ra.seam.uv, rb.seam.uv);
+    EXPECT_EQ(ra.feature_count, rb.feature_count);
+  }
+}

@@ -1,0 +1,40 @@
+// Simulator sequences for the vision tests and benchmark: one scene per joint
+// type and disturbance level, rendered with ground truth (issue 3's renderer).
+#pragma once
+
+#include <string>
+
+#include "seamtrack/config/vision_config.hpp"
+#include "seamtrack/sim/renderer.hpp"
+
+namespace seamtrack::test {
+
+enum class Disturbance { clean, welding, realistic };
+inline const char* to_string(Disturbance d) {
+  return d == Disturbance::clean ? "clean" : d == Disturbance::welding ? "arc+spatter+reflection" : "realistic optics";
+}
+
+inline const char* sim_joint(config::JointType j) {
+  switch (j) {
+    case config::JointType::v_groove: return "{type: v_groove, included_angle_deg: 60, depth: 8}";
+    case config::JointType::butt: return "{type: butt, gap: 2, thickness: 6}";
+    case config::JointType::lap: return "{type: lap, thickness: 4}";
+    case config::JointType::fillet: return "{type: fillet, included_angle_deg: 90}";
+    case config::JointType::multi_pass: return "{type: multi_pass, included_angle_deg: 60, depth: 10, beads: {count: 2, fill: 4}}";
+  }
+  return "";
+}
+
+// A straight seam, drifting sideways so the seam point moves across the image.
+inline std::string scene_yaml(config::JointType j, Disturbance d, int seed = 11) {
+  std::string y = "name: vision-test\nseed: " + std::to_string(seed) + "\njoint: " + sim_joint(j) +
+                  "\npath: {start: [0, 0, 0], heading_deg: 0, segments: [{line: 400}]}\n"
+                  "motion: {speed: 10, fps: 25, start: 20, lateral_drift: 1.5}\n";
+  if (d == Disturbance::realistic) y += "optics: {preset: realistic}\n";
+  else y += "optics: {fwhm_px: 3.0, peak: 200, read_noise: 1.0}\n";
+  if (d == Disturbance::welding)
+    y += "disturbances: {arc: {enabled: true}, spatter: {enabled: true}, reflection: {enabled: true}}\n";
+  return y;
+}
+
+}  // namespace seamtrack::test
