@@ -75,6 +75,7 @@ std::optional<Line2> ransac_line(std::span<const double> x, std::span<const doub
     std::size_t count = 0;
     for (std::size_t k = 0; k < n; ++k) count += std::abs(nrm.dot(Vec2(x[k], y[k]) - a)) <= inlier_px;
     if (count > best_count) best_count = count, best_p = a, best_nrm = nrm;
+    if (best_count * 20 >= n * 19) break;  // 95 % inliers: more samples cannot do much better
   }
   if (best_count < 2) {
     std::fill(inlier_mask.begin(), inlier_mask.begin() + static_cast<std::ptrdiff_t>(n), std::uint8_t{1});
@@ -113,12 +114,15 @@ HoughLine hough_main_line(std::span<const double> x, std::span<const double> y, 
   if (accumulator.size() < cells || steps < 2) return best;
   std::fill(accumulator.begin(), accumulator.begin() + static_cast<std::ptrdiff_t>(cells), 0);
   const double dp = 2 * slope_max / (steps - 1);
+  const double inv_bin = 1.0 / bin_px;
   for (std::size_t k = 0; k < x.size(); ++k) {
-    for (int s = 0; s < steps; ++s) {
-      const double p = -slope_max + s * dp;
-      const int qi = static_cast<int>(std::floor((y[k] - p * x[k] - q_min) / bin_px));
-      if (qi < 0 || qi >= q_bins) continue;
-      ++accumulator[static_cast<std::size_t>(s) * static_cast<std::size_t>(q_bins) + static_cast<std::size_t>(qi)];
+    // q(s) = y - p(s) x is linear in s: step it instead of recomputing.
+    double q = (y[k] + slope_max * x[k] - q_min) * inv_bin;
+    const double dq = -dp * x[k] * inv_bin;
+    std::int32_t* row = accumulator.data();
+    for (int s = 0; s < steps; ++s, q += dq, row += q_bins) {
+      const int qi = static_cast<int>(q + 1.0) - 1;  // floor for q > -1
+      if (qi >= 0 && qi < q_bins) ++row[qi];
     }
   }
   // Votes in a bin and its upper neighbour: a line on a bin edge is not split.

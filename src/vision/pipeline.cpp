@@ -79,7 +79,7 @@ FrameResult Pipeline::make_result() const {
 void Pipeline::reset() noexcept {
   prev_y0_ = 0, prev_y1_ = -1;
   roi_valid_ = false;
-  track_valid_ = false;
+  track_count_ = 0;
   rejections_ = 0;
 }
 
@@ -272,11 +272,23 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   std::fill(histogram_.begin() + b0 * kLevels, histogram_.begin() + (b1 + 1) * kLevels, 0);
   const int sample = std::max(1, std::min(step, bw / 2));  // at least two sampled columns per band
   const int sx0 = box_x0_ + (off - box_x0_ % sample + sample) % sample;
+  // Locals, not members, in the loop: the histogram stores would otherwise force
+  // the bounds to be reloaded on every pixel.
+  const int bx1 = box_x1_;
+  std::int32_t* hist = histogram_.data();
   for (int r = box_y0_; r <= box_y1_; ++r) {
     const std::uint8_t* cur = f.data + uz(r) * f.stride;
     const std::uint8_t* pv = prev_row(r);
-    for (int c = sx0; c <= box_x1_; c += sample)
-      ++histogram_[uz((c / bw) * kLevels + (pv ? std::min(cur[c], pv[c]) : cur[c]) / 10)];
+    for (int band = b0; band <= b1; ++band) {
+      std::int32_t* hb = hist + band * kLevels;
+      int c = std::max(sx0, band * bw);
+      c += (sx0 - c % sample + sample) % sample;  // on the sampling grid
+      const int ce = std::min(bx1, band * bw + bw - 1);
+      if (pv)
+        for (; c <= ce; c += sample) ++hb[std::min(cur[c], pv[c]) / 10];
+      else
+        for (; c <= ce; c += sample) ++hb[cur[c] / 10];
+    }
   }
   for (int b = b0; b <= b1; ++b) {
     const std::int32_t* hb = histogram_.data() + b * kLevels;
@@ -391,10 +403,12 @@ bool Pipeline::main_line(std::size_t n, const double* x, const double* y, Line2&
     hx_[m] = p.x(), hy_[m] = p.y();
     xmax = std::max(xmax, std::abs(p.x())), ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
   }
-  const double diag = std::hypot(width_, height_);
-  const int q_bins = hough_q_bins(-diag / 2, diag / 2, fc.hough_slope_max, diag / 2, fc.hough_bin_px);
+  // The q range this profile can reach (the accumulator is sized for the worst case).
+  const double q_min = ymin - fc.hough_slope_max * xmax - fc.hough_bin_px;
+  const int q_bins = std::min(hough_q_bins(ymin, ymax, fc.hough_slope_max, xmax, fc.hough_bin_px) + 2,
+                              static_cast<int>(hough_.size() / uz(fc.hough_slope_steps)));
   const HoughLine hl = hough_main_line({hx_.data(), m}, {hy_.data(), m}, fc.hough_slope_max, fc.hough_slope_steps,
-                                       fc.hough_bin_px, -diag / 2 - fc.hough_slope_max * diag / 2, q_bins, hough_);
+                                       fc.hough_bin_px, q_min, q_bins, hough_);
   if (hl.votes < 2) return false;
   Line2 coarse;
   coarse.point = h.inverse({0, hl.q});
@@ -709,9 +723,11 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
     }
     // Edges: the strongest opposite-curvature turning point on each side of the root.
     int left = -1, right = -1;
+    // A groove side must leave enough points to fit between its corners.
+    const double min_sep = fc.min_segment_points + 2.0 * fc.corner_exclusion_px;
     for (std::size_t i = 0; i < nc; ++i) {
       const Candidate& cd = candidates_[i];
-      if (cd.d2 * rc.d2 >= 0) continue;
+      if (cd.d2 * rc.d2 >= 0 || std::abs(cd.uv.x() - rc.uv.x()) < min_sep) continue;
       int& side = cd.uv.x() < rc.uv.x() ? left : right;
       if (side < 0 || std::abs(cd.d2) > std::abs(candidates_[uz(side)].d2)) side = static_cast<int>(i);
     }
@@ -815,20 +831,23 @@ void Pipeline::measure(const Line2* plates, FrameResult& out) noexcept {
   out.area_mm2 = 0.5 * acc.norm();
 }
 
+// Gross-error gate on the seam point's track. A track is trusted once
+// kConfirmFrames consecutive frames agree; until then a disagreeing frame restarts
+// it (so one bad first frame cannot lock the gate onto itself).
 void Pipeline::gate(FrameResult& out) noexcept {
+  constexpr int kConfirmFrames = 3;
   if (!cfg_.gating.enabled) return;
-  if (track_valid_) {
-    const double jump = (out.seam.uv - track_uv_).norm();
-    if (jump > cfg_.gating.max_jump_px && rejections_ + 1 < cfg_.gating.reacquire_frames) {
-      ++rejections_;
-      out.status = Status::gated;
-      out.reason = "gross error: the seam point jumped away from its track";
-      out.gate_jump_px = jump;
-      out.feature_count = 0;
-      return;
-    }
+  const double jump = track_count_ > 0 ? (out.seam.uv - track_uv_).norm() : 0.0;
+  const bool agrees = track_count_ > 0 && jump <= cfg_.gating.max_jump_px;
+  if (track_count_ >= kConfirmFrames && !agrees && rejections_ + 1 < cfg_.gating.reacquire_frames) {
+    ++rejections_;
+    out.status = Status::gated;
+    out.reason = "gross error: the seam point jumped away from its track";
+    out.gate_jump_px = jump;
+    out.feature_count = 0;
+    return;
   }
-  track_valid_ = true;
+  track_count_ = agrees ? track_count_ + 1 : 1;
   track_uv_ = out.seam.uv;
   rejections_ = 0;
 }

@@ -60,15 +60,18 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
     return out;
   }
   out.width = best_end - best_start + 1;
-  // Smooth only around the main peak.
-  const int pad = radius + 2 + out.width;
+  // Smooth only around the main peak (and a little beyond, for the centroid's tails).
+  const int pad = radius + 3;
   const int lo = std::max(0, best_start - pad), hi = std::min(n - 1, best_end + pad);
   float* s = scratch.data();
+  const float* tp = taps.data() + radius;
   for (int i = lo; i <= hi; ++i) {
     float acc = 0;
-    for (int k = -radius; k <= radius; ++k) {
-      const int j = std::clamp(i + k, 0, n - 1);
-      acc += taps[static_cast<std::size_t>(k + radius)] * measure[static_cast<std::size_t>(j)];
+    if (i - radius >= 0 && i + radius < n) {
+      const std::uint8_t* m = measure.data() + i;
+      for (int k = -radius; k <= radius; ++k) acc += tp[k] * m[k];
+    } else {
+      for (int k = -radius; k <= radius; ++k) acc += tp[k] * measure[static_cast<std::size_t>(std::clamp(i + k, 0, n - 1))];
     }
     s[i] = acc;
   }

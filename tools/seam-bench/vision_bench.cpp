@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
+#include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/features.hpp"
 #include "seamtrack/vision/line_fit.hpp"
@@ -64,10 +66,21 @@ double percentile(std::vector<double>& v, double p) {
   return v[k];
 }
 
-void report(benchmark::State& state, std::vector<double>& us) {
+// Per-frame wall time (p50/p99/max) and thread CPU time (cpu_p50/cpu_p99): on a
+// shared machine the wall time includes preemption; the CPU time is "on one core".
+void report(benchmark::State& state, std::vector<double>& us, std::vector<double>& cpu) {
+  if (us.empty()) return;
   state.counters["p50_us"] = percentile(us, 0.50);
   state.counters["p99_us"] = percentile(us, 0.99);
   state.counters["max_us"] = *std::max_element(us.begin(), us.end());
+  state.counters["cpu_p50_us"] = percentile(cpu, 0.50);
+  state.counters["cpu_p99_us"] = percentile(cpu, 0.99);
+}
+
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
 void pipeline(benchmark::State& state, config::VisionMethod method, bool noisy) {
@@ -76,18 +89,23 @@ void pipeline(benchmark::State& state, config::VisionMethod method, bool noisy) 
   vc.method = method;
   vision::Pipeline p(vc, f.scene.sensor);
   auto r = p.make_result();
-  std::vector<double> us;
+  std::vector<double> us, cpu;
   us.reserve(1 << 20);
+  cpu.reserve(1 << 20);
   std::size_t i = 0, ok = 0;
   std::array<double, 3> stage{};
   for (auto _ : state) {
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
-    p.process(f.frames[i++ % kFrames], r);
+    // Forward then backward through the sequence: no jump for the tracker to reject.
+    const std::size_t k = i++ % (2 * kFrames - 2);
+    p.process(f.frames[k < kFrames ? k : 2 * kFrames - 2 - k], r);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(thread_cpu_us() - c0);
     ok += r.ok();
-    for (std::size_t k = 0; k < 3; ++k) stage[k] += r.stage_us[k];
+    for (std::size_t j = 0; j < 3; ++j) stage[j] += r.stage_us[j];
   }
-  report(state, us);
+  report(state, us, cpu);
   const double n = static_cast<double>(std::max<std::size_t>(1, us.size()));
   state.counters["preprocess_us"] = stage[0] / n;
   state.counters["centre_us"] = stage[1] / n;
@@ -100,10 +118,12 @@ void reference_opencv(benchmark::State& state, bool noisy) {
   const Frames& f = frames(noisy);
   cv::Mat blur, bin, points;
   std::vector<cv::Vec2f> lines;
-  std::vector<double> us;
+  std::vector<double> us, cpu;
   us.reserve(1 << 20);
+  cpu.reserve(1 << 20);
   std::size_t i = 0;
   for (auto _ : state) {
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const cv::Mat& frame = f.frames[i++ % kFrames];
     cv::GaussianBlur(frame, blur, {5, 5}, 0);
@@ -118,8 +138,9 @@ void reference_opencv(benchmark::State& state, bool noisy) {
     cv::HoughLines(points, lines, 1, CV_PI / 180, 80);
     benchmark::DoNotOptimize(lines.data());
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(thread_cpu_us() - c0);
   }
-  report(state, us);
+  report(state, us, cpu);
 }
 
 void stage_column_peaks(benchmark::State& state, bool noisy) {
@@ -149,12 +170,12 @@ void stage_fits(benchmark::State& state) {
     y[static_cast<std::size_t>(i)] = std::abs(i - 400) < 80 ? 300 + 0.6 * (80 - std::abs(i - 400)) : 300 + 0.02 * i;
   }
   const int bins = vision::hough_q_bins(-480, 480, 0.6, 480, 1.0);
-  std::vector<std::int32_t> acc(static_cast<std::size_t>(121 * bins));
+  std::vector<std::int32_t> acc(static_cast<std::size_t>(49 * bins));
   std::vector<std::uint8_t> mask(768);
   std::vector<double> sx(256), sy(256);
   for (std::size_t k = 0; k < 256; ++k) sx[k] = x[3 * k], sy[k] = y[3 * k] - 300;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(vision::hough_main_line(sx, sy, 0.6, 121, 1.0, -480 - 0.6 * 480, bins, acc));
+    benchmark::DoNotOptimize(vision::hough_main_line(sx, sy, 0.6, 49, 1.0, -480 - 0.6 * 480, bins, acc));
     benchmark::DoNotOptimize(vision::ransac_line({x.data(), 300}, {y.data(), 300}, 0.8, 64, mask));
     vision::second_difference(y, 6, d2);
     benchmark::DoNotOptimize(d2.data());

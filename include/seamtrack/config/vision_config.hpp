@@ -52,7 +52,7 @@ struct RoiConfig {
 
 struct FeatureConfig {
   double hough_slope_max = 0.6;   // |p| range of (28) after the Hotelling transform
-  int hough_slope_steps = 121;
+  int hough_slope_steps = 49;
   double hough_bin_px = 1.0;
   double main_line_tolerance_px = 2.0;
   int d2_step_px = 6;             // arm of the second difference, in points

@@ -118,7 +118,7 @@ private:
   double groove_sign_ = 1;
 
   // Gross-error gate.
-  bool track_valid_ = false;
+  int track_count_ = 0;  // consecutive agreeing frames
   geometry::Vec2 track_uv_ = geometry::Vec2::Zero();
   int rejections_ = 0;
 };
