@@ -1,2 +1,4 @@
-seamtrack_stage(config SOURCES node.cpp sensor_config.cpp config.cpp robot_config.cpp
+# One source per config section; config.cpp puts the sections together.
+file(GLOB config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+seamtrack_stage(config SOURCES ${config_sources}
   DEPS seamtrack_common seamtrack_log seamtrack_geometry yaml-cpp)

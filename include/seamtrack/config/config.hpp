@@ -5,9 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "seamtrack/config/capture_config.hpp"
+#include "seamtrack/config/control_config.hpp"
 #include "seamtrack/config/node.hpp"
 #include "seamtrack/config/robot_config.hpp"
+#include "seamtrack/config/runtime_config.hpp"
 #include "seamtrack/config/sensor_config.hpp"
+#include "seamtrack/config/vision_config.hpp"
 #include "seamtrack/log/log.hpp"
 
 namespace seamtrack::config {
@@ -16,7 +20,12 @@ struct Config {
   std::string source;               // file it was read from
   SensorConfig sensor = chapter_sensor();
   log::LogConfig log{};
+  CaptureConfig capture{};
   RobotConfig robot{};
+  VisionConfig vision{};
+  ControlConfig control{};
+  RtConfig rt{};
+  StatusConfig status{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 
