@@ -112,7 +112,8 @@ void ReplaySource::start() {
     }
   }
   const int slots = std::clamp(config_.buffers, config::kMinCaptureBuffers, config::kMaxCaptureBuffers);
-  format_ = StreamFormat{PixelFormat::grey, config_.width, config_.height, config_.width, config_.fps, slots};
+  format_ = StreamFormat{PixelFormat::grey, config_.width, config_.height, config_.width, config_.width,
+                         config_.fps, slots};
   slot_out_.fill(false);
   next_frame_ = 0;
   sequence_ = 0;
@@ -182,7 +183,7 @@ CaptureStatus ReplaySource::dequeue(FrameView& out) noexcept {
   timespec ts{};
   ::clock_gettime(CLOCK_MONOTONIC, &ts);
   out.index = std::uint32_t(slot);
-  out.data = pixels_.data() + frame * plane;
+  out.data = pixels(std::uint32_t(slot));
   out.width = format_.width;
   out.height = format_.height;
   out.stride = format_.width;
@@ -198,6 +199,11 @@ bool ReplaySource::requeue(std::uint32_t index) noexcept {
   if (!started_ || index >= std::uint32_t(format_.buffers) || !slot_out_[index]) return false;
   slot_out_[index] = false;
   return true;
+}
+
+const std::uint8_t* ReplaySource::pixels(std::uint32_t index) const noexcept {
+  if (!started_ || index >= std::uint32_t(format_.buffers) || !slot_out_[index]) return nullptr;
+  return pixels_.data() + slot_frame_[index] * std::size_t(format_.width) * std::size_t(format_.height);
 }
 
 const std::string& ReplaySource::frame_name(std::uint32_t index) const noexcept {

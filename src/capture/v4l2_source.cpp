@@ -139,6 +139,7 @@ bool V4l2Source::configure_format() noexcept {
   format_.width = config_.width;
   format_.height = config_.height;
   format_.device_stride = static_cast<int>(f.fmt.pix.bytesperline);
+  format_.luma_stride = is_luma8(config_.pixel_format) ? format_.device_stride : config_.width;
   expected_bytes_ = std::size_t(f.fmt.pix.bytesperline) * std::size_t(config_.height - 1) + min_stride;
   return true;
 }
@@ -310,9 +311,16 @@ CaptureStatus V4l2Source::dequeue(FrameView& out) noexcept {
       first_device_sequence_ = b.sequence;
       sequence_base_ = next_sequence_;
       delivered = sequence_base_;
+    } else if (const std::uint32_t step = b.sequence - last_device_sequence_;  // modulo 2^32
+               step == 0 || step >= 0x8000'0000u) {
+      // Repeated or went back: the driver restarted its count (vivid does on a
+      // stream resync). Re-base, so what we deliver still only goes up.
+      ++stats_.sequence_resets;
+      first_device_sequence_ = b.sequence;
+      sequence_base_ = next_sequence_;
+      delivered = sequence_base_;
     } else {
-      const std::uint32_t gap = b.sequence - last_device_sequence_ - 1;  // modulo 2^32
-      if (gap < 0x8000'0000u) stats_.dropped += gap;
+      stats_.dropped += step - 1;
       delivered = sequence_base_ + (b.sequence - first_device_sequence_);
     }
     last_device_sequence_ = b.sequence;
@@ -333,6 +341,9 @@ CaptureStatus V4l2Source::dequeue(FrameView& out) noexcept {
     last_timestamp_ns_ = ts;
 
     const auto* raw = static_cast<const std::uint8_t*>(buffers_[b.index].map);
+    if (!is_luma8(format_.pixel_format))
+      to_luma8(format_.pixel_format, raw, std::size_t(format_.device_stride), format_.width, format_.height,
+               luma_plane(b.index), std::size_t(format_.width));
     out.index = b.index;
     out.width = format_.width;
     out.height = format_.height;
@@ -340,19 +351,20 @@ CaptureStatus V4l2Source::dequeue(FrameView& out) noexcept {
     out.sequence = delivered;
     out.timestamp_ns = ts;
     out.flags = b.flags;
-    if (is_luma8(format_.pixel_format)) {
-      out.data = raw;
-      out.stride = format_.device_stride;
-    } else {
-      std::uint8_t* plane = luma_.get() + std::size_t(b.index) * std::size_t(format_.width) * std::size_t(format_.height);
-      to_luma8(format_.pixel_format, raw, std::size_t(format_.device_stride), format_.width, format_.height, plane,
-               std::size_t(format_.width));
-      out.data = plane;
-      out.stride = format_.width;
-    }
+    out.data = pixels(b.index);
+    out.stride = format_.luma_stride;
     ++stats_.frames;
     return CaptureStatus::ok;
   }
+}
+
+std::uint8_t* V4l2Source::luma_plane(std::uint32_t index) const noexcept {
+  return luma_.get() + std::size_t(index) * std::size_t(format_.width) * std::size_t(format_.height);
+}
+
+const std::uint8_t* V4l2Source::pixels(std::uint32_t index) const noexcept {
+  if (fd_ < 0 || index >= std::uint32_t(buffer_count_) || buffers_[index].queued) return nullptr;
+  return is_luma8(format_.pixel_format) ? static_cast<const std::uint8_t*>(buffers_[index].map) : luma_plane(index);
 }
 
 bool V4l2Source::requeue(std::uint32_t index) noexcept {

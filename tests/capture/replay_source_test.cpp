@@ -82,7 +82,10 @@ TEST_F(Replay, DeliversEveryFrameInNaturalOrderByteExact) {
     EXPECT_TRUE(same(v, pattern(id))) << "frame " << id;
     EXPECT_GT(v.timestamp_ns, last_ts);
     last_ts = v.timestamp_ns;
+    EXPECT_EQ(src->pixels(v.index), v.data) << "the index alone finds the frame";
+    EXPECT_EQ(src->format().luma_stride, v.stride);
     EXPECT_TRUE(src->requeue(v.index));
+    EXPECT_EQ(src->pixels(v.index), nullptr) << "a requeued buffer is not the consumer's";
     EXPECT_FALSE(src->requeue(v.index)) << "a buffer can be given back once";
   }
   capture::FrameView v;

@@ -7,5 +7,5 @@ function(seamtrack_vmtest name)
   target_link_libraries(vmtest-${name} PRIVATE seamtrack_options ${ARG_DEPS} GTest::gtest GTest::gtest_main)
 endfunction()
 
-seamtrack_vmtest(v4l2 SOURCES v4l2/vivid.cpp v4l2/v4l2_vmtest.cpp DEPS seamtrack_capture Threads::Threads)
-seamtrack_vmtest(rt SOURCES rt/rt_vmtest.cpp DEPS Threads::Threads)
+seamtrack_vmtest(v4l2 SOURCES v4l2/vivid.cpp v4l2/v4l2_vmtest.cpp DEPS seamtrack_capture seamtrack_runtime Threads::Threads)
+seamtrack_vmtest(rt SOURCES rt/rt_vmtest.cpp DEPS seamtrack_runtime Threads::Threads)

@@ -41,6 +41,7 @@ struct CaptureStats {
   std::uint64_t timeouts = 0;
   std::uint64_t recoveries = 0;    // successful recover() calls
   std::uint64_t timestamp_regressions = 0;  // timestamp not after the previous one
+  std::uint64_t sequence_resets = 0;  // the device's sequence repeated or went back (re-based)
 };
 
 struct StreamFormat {
@@ -48,6 +49,7 @@ struct StreamFormat {
   int width = 0;
   int height = 0;
   int device_stride = 0;   // bytes per row in the device's format
+  int luma_stride = 0;     // bytes per row of the 8-bit luma handed out
   double fps = 0;          // as the device reports it; 0 when unknown
   int buffers = 0;
 };
@@ -72,6 +74,10 @@ public:
   // Gives a dequeued buffer back. False if index is not currently dequeued or the
   // device refused it.
   virtual bool requeue(std::uint32_t index) noexcept = 0;
+  // The 8-bit luma of a dequeued buffer (rows format().luma_stride apart), for a
+  // consumer that got only the index (e.g. through the frame ring); nullptr if
+  // the buffer is not currently dequeued.
+  virtual const std::uint8_t* pixels(std::uint32_t index) const noexcept = 0;
   // After device_lost / error: closes and tries to reopen and restart once, with the
   // negotiated format. No allocation; system calls only. True when streaming again.
   virtual bool recover() noexcept = 0;

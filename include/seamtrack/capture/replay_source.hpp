@@ -27,6 +27,7 @@ public:
   CaptureStatus wait(std::chrono::milliseconds timeout) noexcept override;
   CaptureStatus dequeue(FrameView& out) noexcept override;
   bool requeue(std::uint32_t index) noexcept override;
+  const std::uint8_t* pixels(std::uint32_t index) const noexcept override;
   bool recover() noexcept override { return started_; }
   StreamFormat format() const noexcept override { return format_; }
   CaptureStats stats() const noexcept override { return stats_; }

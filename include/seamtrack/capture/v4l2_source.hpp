@@ -32,6 +32,7 @@ public:
   CaptureStatus wait(std::chrono::milliseconds timeout) noexcept override;
   CaptureStatus dequeue(FrameView& out) noexcept override;
   bool requeue(std::uint32_t index) noexcept override;
+  const std::uint8_t* pixels(std::uint32_t index) const noexcept override;
   bool recover() noexcept override;
   StreamFormat format() const noexcept override { return format_; }
   CaptureStats stats() const noexcept override { return stats_; }
@@ -58,6 +59,7 @@ private:
   bool has_control(std::uint32_t id) noexcept;
   bool map_buffers() noexcept;
   void close_device() noexcept;
+  std::uint8_t* luma_plane(std::uint32_t index) const noexcept;
   bool fail(const char* step, int err) noexcept;  // fills error_, returns false
   bool fail_msg(const char* fmt, ...) noexcept __attribute__((format(printf, 2, 3)));
 

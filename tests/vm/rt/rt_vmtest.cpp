@@ -1,16 +1,18 @@
-// vmtest-rt: what the daemon's rt.enforce start-up needs works in the guest:
-// mlockall, SCHED_FIFO for the process and for a thread created with explicit
-// scheduling attributes, each read back rather than trusted.
+// vmtest-rt: the runtime's real-time set-up with enforce = true, as the daemon
+// does it under rt.enforce, works in the guest (the host refuses SCHED_FIFO):
+// memory locked, threads from the thread table get their FIFO priorities, read
+// back by the runtime and checked here independently.
 #include <gtest/gtest.h>
 
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <string>
 
 #include <pthread.h>
 #include <sched.h>
-#include <sys/mman.h>
+
+#include "seamtrack/runtime/realtime.hpp"
+
+using namespace seamtrack;
 
 namespace {
 long vm_locked_kb() {
@@ -21,50 +23,35 @@ long vm_locked_kb() {
 }
 }  // namespace
 
-TEST(Realtime, MlockallLocksMemory) {
-  ASSERT_EQ(::mlockall(MCL_CURRENT | MCL_FUTURE), 0) << std::strerror(errno);
+TEST(Realtime, EnforcedMemoryLock) {
+  const runtime::MemoryLockReport r = runtime::lock_memory(true);  // throws if refused
+  EXPECT_TRUE(r.locked) << r.note;
   EXPECT_GT(vm_locked_kb(), 1000) << "VmLck in /proc/self/status";
-  ::munlockall();
 }
 
-TEST(Realtime, ProcessGetsSchedFifo) {
-  sched_param p{};
-  p.sched_priority = 80;
-  ASSERT_EQ(::sched_setscheduler(0, SCHED_FIFO, &p), 0) << std::strerror(errno);
-  EXPECT_EQ(::sched_getscheduler(0), SCHED_FIFO);
-  sched_param back{};
-  ASSERT_EQ(::sched_getparam(0, &back), 0);
-  EXPECT_EQ(back.sched_priority, 80);
-  p.sched_priority = 0;
-  ::sched_setscheduler(0, SCHED_OTHER, &p);
-}
-
-TEST(Realtime, ThreadWithExplicitFifoAttributes) {
-  pthread_attr_t a;
-  pthread_attr_init(&a);
-  ASSERT_EQ(pthread_attr_setinheritsched(&a, PTHREAD_EXPLICIT_SCHED), 0);
-  ASSERT_EQ(pthread_attr_setschedpolicy(&a, SCHED_FIFO), 0);
-  sched_param p{};
-  p.sched_priority = 85;
-  ASSERT_EQ(pthread_attr_setschedparam(&a, &p), 0);
+TEST(Realtime, EnforcedFifoThreadsGetTheirPriorities) {
   struct Seen {
     int policy = -1;
     int priority = -1;
-  } seen;
-  pthread_t t;
-  const int rc = pthread_create(
-      &t, &a,
-      [](void* arg) -> void* {
-        auto* s = static_cast<Seen*>(arg);
-        sched_param q{};
-        pthread_getschedparam(pthread_self(), &s->policy, &q);
-        s->priority = q.sched_priority;
-        return nullptr;
-      },
-      &seen);
-  pthread_attr_destroy(&a);
-  ASSERT_EQ(rc, 0) << std::strerror(rc);
-  pthread_join(t, nullptr);
-  EXPECT_EQ(seen.policy, SCHED_FIFO);
-  EXPECT_EQ(seen.priority, 85);
+  };
+  const runtime::ThreadSpec specs[] = {
+      {"rio", runtime::SchedPolicy::fifo, 90},
+      {"cap", runtime::SchedPolicy::fifo, 85},
+      {"servo", runtime::SchedPolicy::fifo, 80},
+  };
+  for (const auto& spec : specs) {
+    Seen seen;
+    runtime::RtThread t;
+    t.start(spec, true, [&seen] {
+      sched_param q{};
+      pthread_getschedparam(pthread_self(), &seen.policy, &q);
+      seen.priority = q.sched_priority;
+    });
+    t.join();
+    EXPECT_EQ(t.report().policy, runtime::SchedPolicy::fifo) << spec.name;
+    EXPECT_EQ(t.report().priority, spec.priority) << spec.name;
+    EXPECT_FALSE(t.report().degraded) << spec.name << ": " << t.report().note;
+    EXPECT_EQ(seen.policy, SCHED_FIFO) << spec.name << " as the thread itself sees it";
+    EXPECT_EQ(seen.priority, spec.priority) << spec.name;
+  }
 }

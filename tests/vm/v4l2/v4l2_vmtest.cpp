@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -13,6 +14,8 @@
 
 #include "seamtrack/capture/v4l2_source.hpp"
 #include "seamtrack/common/error.hpp"
+#include "seamtrack/runtime/frame_ring.hpp"
+#include "seamtrack/runtime/realtime.hpp"
 #include "vivid.hpp"
 
 using namespace seamtrack;
@@ -243,14 +246,16 @@ TEST_P(Loopback, FramesComeBackByteExact) {
     }
     ASSERT_TRUE(s.requeue(v.index));
   }
+  const auto resets = s.stats().sequence_resets;
   s.stop();
   out.stop();
   EXPECT_GE(exact, 24);
   EXPECT_GE(seen.size(), 4u) << "the frames stream: several different ones come back";
   EXPECT_LE(skipped_warmup, 4);
-  std::printf("FIGURE loopback %s %dx%d: %d frames byte-exact, %zu distinct patterns, %d warm-up frames, %llu written\n",
+  std::printf("FIGURE loopback %s %dx%d: %d frames byte-exact, %zu distinct patterns, %d warm-up frames, %llu written, "
+              "%llu device sequence resets\n",
               config::to_string(f).data(), kW, kH, exact, seen.size(), skipped_warmup,
-              static_cast<unsigned long long>(out.written()));
+              static_cast<unsigned long long>(out.written()), static_cast<unsigned long long>(resets));
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, Loopback,
@@ -365,4 +370,86 @@ TEST(Faults, FatalStreamingErrorIsReportedThenRecovers) {
   EXPECT_EQ(st, CaptureStatus::error) << capture::to_string(st);
   ASSERT_TRUE(s.recover()) << s.last_error();
   EXPECT_EQ(capture_n(s, 3).size(), 3u);
+}
+
+// The daemon's data path: a SCHED_FIFO capture thread dequeues and pushes
+// descriptors into the frame ring; a SCHED_FIFO servo thread takes the newest,
+// reads the pixels by buffer index and hands buffers back through the return
+// ring, from which the capture thread requeues them. Every frame the servo sees
+// must be one the test wrote, byte for byte.
+TEST(Pipeline, LoopbackFramesThroughCaptureThreadAndFrameRing) {
+  const int input = vmtest::prepare_capture_loopback();
+  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1,
+                             output_frames(config::PixelFormat::grey));
+  out.start();
+  config::CaptureConfig c = webcam();
+  c.input = input;
+  c.fps = 0;
+  capture::V4l2Source src(c);
+  src.start();
+  runtime::FrameRing ring(4);
+  std::atomic<bool> stop{false};
+  std::atomic<int> verified{0}, wrong{0}, capture_failures{0};
+  std::atomic<std::uint64_t> ring_full{0};
+
+  runtime::RtThread cap, servo;
+  cap.start({"cap", runtime::SchedPolicy::fifo, 85}, true, [&] {
+    while (!stop.load(std::memory_order_relaxed)) {
+      std::uint32_t back;
+      while (ring.take_returned(back)) src.requeue(back);
+      FrameView v;
+      const CaptureStatus st = src.next(v, milliseconds(200));
+      if (st != CaptureStatus::ok) {
+        capture_failures.fetch_add(1);
+        continue;
+      }
+      const runtime::FrameDesc d{v.index, v.sequence, v.timestamp_ns, v.bytesused, v.flags};
+      if (!ring.push(d)) {
+        ring_full.fetch_add(1);
+        src.requeue(v.index);
+      }
+    }
+  });
+  servo.start({"servo", runtime::SchedPolicy::fifo, 80}, true, [&] {
+    std::uint64_t last_seq = 0;
+    bool first = true;
+    while (!stop.load(std::memory_order_relaxed) && verified.load() < 30) {
+      runtime::FrameDesc d;
+      if (!ring.pop_latest(d)) {
+        std::this_thread::sleep_for(milliseconds(2));
+        continue;
+      }
+      FrameView v;
+      v.data = src.pixels(d.buffer);
+      v.width = kW;
+      v.height = kH;
+      v.stride = src.format().luma_stride;
+      const int k = v.data ? identify(v) : -1;
+      if (k >= 0 && matches(v, k) && (first || d.sequence > last_seq)) verified.fetch_add(1);
+      else wrong.fetch_add(1);
+      first = false;
+      last_seq = d.sequence;
+      ring.give_back(d.buffer);
+    }
+  });
+  for (int i = 0; i < 300 && verified.load() < 30; ++i) std::this_thread::sleep_for(milliseconds(50));
+  stop = true;
+  servo.join();
+  cap.join();
+  src.stop();
+  out.stop();
+
+  EXPECT_EQ(cap.report().policy, runtime::SchedPolicy::fifo);
+  EXPECT_EQ(cap.report().priority, 85);
+  EXPECT_EQ(servo.report().policy, runtime::SchedPolicy::fifo);
+  EXPECT_EQ(servo.report().priority, 80);
+  EXPECT_GE(verified.load(), 30);
+  EXPECT_EQ(wrong.load(), 0) << "every frame through the ring is byte-exact and in order";
+  EXPECT_EQ(ring.lost_returns(), 0u);
+  EXPECT_EQ(capture_failures.load(), 0);
+  std::printf("FIGURE pipeline: %d frames byte-exact through cap(FIFO 85) -> ring -> servo(FIFO 80); "
+              "ring skipped %llu, ring full %llu, device drops %llu\n",
+              verified.load(), static_cast<unsigned long long>(ring.skipped()),
+              static_cast<unsigned long long>(ring_full.load()),
+              static_cast<unsigned long long>(src.stats().dropped));
 }
