@@ -7,6 +7,7 @@
 
 #include "seamtrack/config/capture_config.hpp"
 #include "seamtrack/config/node.hpp"
+#include "seamtrack/config/robot_config.hpp"
 #include "seamtrack/config/sensor_config.hpp"
 #include "seamtrack/log/log.hpp"
 
@@ -17,6 +18,7 @@ struct Config {
   SensorConfig sensor = chapter_sensor();
   log::LogConfig log{};
   CaptureConfig capture{};
+  RobotConfig robot{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 
