@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <cstring>
 #include <set>
 #include <vector>
 
@@ -16,6 +17,8 @@
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/runtime/frame_ring.hpp"
 #include "seamtrack/runtime/realtime.hpp"
+#include "seamtrack/sim/renderer.hpp"
+#include "seamtrack/sim/scene.hpp"
 #include "vivid.hpp"
 
 using namespace seamtrack;
@@ -452,4 +455,64 @@ TEST(Pipeline, LoopbackFramesThroughCaptureThreadAndFrameRing) {
               verified.load(), static_cast<unsigned long long>(ring.skipped()),
               static_cast<unsigned long long>(ring_full.load()),
               static_cast<unsigned long long>(src.stats().dropped));
+}
+
+// Stripe frames rendered by the project's simulator (the v_groove scene seen by a
+// 640x480 sensor, the loopback's size) come back byte-exact.
+TEST(Loopback, SimulatorFramesComeBackByteExact) {
+  sim::Scene scene = sim::load_scene(std::string(SEAMTRACK_SOURCE_DIR) + "/config/scenes/v_groove.yaml");
+  scene.sensor.width = kW;
+  scene.sensor.height = kH;
+  scene.sensor.intrinsics.u0 = kW / 2.0;
+  scene.sensor.intrinsics.v0 = kH / 2.0;
+  sim::Renderer renderer(scene);
+  sim::GroundTruth gt = renderer.make_ground_truth();
+  std::vector<std::vector<std::uint8_t>> frames;
+  int seam_in_image = 0;
+  for (int k = 0; k < kPatterns; ++k) {
+    std::vector<std::uint8_t> f(std::size_t(kW) * kH);
+    // The torch off the seam by k * 0.4 mm sideways: each frame's stripe differs.
+    geometry::Pose w_T_e = renderer.pose_on_seam(20.0 + k);
+    w_T_e.translate(geometry::Vec3(0, 0.4 * k, 0));
+    ASSERT_EQ(renderer.render(w_T_e, std::uint64_t(k), {f.data(), kW, kH, kW}, gt), sim::RenderStatus::ok) << k;
+    seam_in_image += gt.seam_point.in_image ? 1 : 0;
+    frames.push_back(std::move(f));
+  }
+  EXPECT_EQ(seam_in_image, kPatterns) << "the rendered stripe shows the seam";
+  for (std::size_t a = 0; a < frames.size(); ++a)
+    for (std::size_t b = a + 1; b < frames.size(); ++b) ASSERT_NE(frames[a], frames[b]) << a << " vs " << b;
+  const int input = vmtest::prepare_capture_loopback();
+  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1, frames);
+  out.start();
+  config::CaptureConfig c = webcam();
+  c.input = input;
+  c.fps = 0;
+  capture::V4l2Source s(c);
+  s.start();
+  std::set<std::size_t> seen;
+  int exact = 0, other = 0;
+  for (int i = 0; i < 30 && exact < 16; ++i) {
+    FrameView v;
+    ASSERT_EQ(s.next(v, milliseconds(3000)), CaptureStatus::ok) << i;
+    std::size_t match = frames.size();
+    for (std::size_t k = 0; k < frames.size() && match == frames.size(); ++k) {
+      bool same = true;
+      for (int y = 0; y < kH && same; ++y)
+        same = std::memcmp(v.data + std::size_t(y) * std::size_t(v.stride), frames[k].data() + std::size_t(y) * kW, kW) == 0;
+      if (same) match = k;
+    }
+    if (match < frames.size()) {
+      ++exact;
+      seen.insert(match);
+    } else {
+      ++other;
+    }
+    ASSERT_TRUE(s.requeue(v.index));
+  }
+  s.stop();
+  out.stop();
+  EXPECT_GE(exact, 16);
+  EXPECT_LE(other, 4) << "only warm-up frames may differ";
+  EXPECT_GE(seen.size(), 4u);
+  std::printf("FIGURE loopback simulator frames: %d byte-exact, %zu distinct, %d other\n", exact, seen.size(), other);
 }
