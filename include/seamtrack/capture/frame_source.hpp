@@ -54,6 +54,11 @@ struct StreamFormat {
   int buffers = 0;
 };
 
+// Threads: one thread (the capture thread) owns the source and makes every call,
+// except pixels(index), which the consumer may call for a buffer it holds.
+// stats() is a plain struct read by the owner; publish copies to other threads.
+// Before recover() or stop(), every buffer must be back (drain the frame ring):
+// both unmap them.
 class FrameSource {
 public:
   virtual ~FrameSource() = default;
