@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <cstring>
 #include <set>
 #include <vector>
 
@@ -13,6 +15,10 @@
 
 #include "seamtrack/capture/v4l2_source.hpp"
 #include "seamtrack/common/error.hpp"
+#include "seamtrack/runtime/frame_ring.hpp"
+#include "seamtrack/runtime/realtime.hpp"
+#include "seamtrack/sim/renderer.hpp"
+#include "seamtrack/sim/scene.hpp"
 #include "vivid.hpp"
 
 using namespace seamtrack;
@@ -243,14 +249,16 @@ TEST_P(Loopback, FramesComeBackByteExact) {
     }
     ASSERT_TRUE(s.requeue(v.index));
   }
+  const auto resets = s.stats().sequence_resets;
   s.stop();
   out.stop();
   EXPECT_GE(exact, 24);
   EXPECT_GE(seen.size(), 4u) << "the frames stream: several different ones come back";
   EXPECT_LE(skipped_warmup, 4);
-  std::printf("FIGURE loopback %s %dx%d: %d frames byte-exact, %zu distinct patterns, %d warm-up frames, %llu written\n",
+  std::printf("FIGURE loopback %s %dx%d: %d frames byte-exact, %zu distinct patterns, %d warm-up frames, %llu written, "
+              "%llu device sequence resets\n",
               config::to_string(f).data(), kW, kH, exact, seen.size(), skipped_warmup,
-              static_cast<unsigned long long>(out.written()));
+              static_cast<unsigned long long>(out.written()), static_cast<unsigned long long>(resets));
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, Loopback,
@@ -275,12 +283,18 @@ TEST(Faults, DroppedBuffersAreCountedFromSequenceGaps) {
 TEST(Faults, ErrorFlaggedFrameIsRejected) {
   capture::V4l2Source s(webcam());
   s.start();
-  capture_n(s, 3);
+  auto seq = capture_n(s, 3);
   vmtest::set_control(vmtest::kCaptureNode, "Inject V4L2_BUF_FLAG_ERROR", 1);
-  capture_n(s, 6);
+  const auto after = capture_n(s, 6);
+  seq.insert(seq.end(), after.begin(), after.end());
+  ASSERT_EQ(seq.size(), 9u);
+  std::uint64_t gaps = 0;
+  for (std::size_t i = 1; i < seq.size(); ++i) gaps += seq[i] - seq[i - 1] - 1;
   EXPECT_EQ(s.stats().rejected, 1u);
   EXPECT_EQ(s.stats().frames, 9u) << "rejected frames are not delivered";
-  EXPECT_EQ(s.stats().dropped, 0u) << "a rejected frame is not a drop";
+  // The rejected frame leaves a gap in the delivered sequence without being a
+  // drop (a loaded guest may drop real frames too: those are counted).
+  EXPECT_EQ(gaps, s.stats().dropped + s.stats().rejected);
 }
 
 TEST(Faults, HeldBuffersStallIntoATimeoutOnTime) {
@@ -365,4 +379,147 @@ TEST(Faults, FatalStreamingErrorIsReportedThenRecovers) {
   EXPECT_EQ(st, CaptureStatus::error) << capture::to_string(st);
   ASSERT_TRUE(s.recover()) << s.last_error();
   EXPECT_EQ(capture_n(s, 3).size(), 3u);
+}
+
+// The daemon's data path: a SCHED_FIFO capture thread dequeues and pushes
+// descriptors into the frame ring; a SCHED_FIFO servo thread takes the newest,
+// reads the pixels by buffer index and hands buffers back through the return
+// ring, from which the capture thread requeues them. Every frame the servo sees
+// must be one the test wrote, byte for byte.
+TEST(Pipeline, LoopbackFramesThroughCaptureThreadAndFrameRing) {
+  const int input = vmtest::prepare_capture_loopback();
+  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1,
+                             output_frames(config::PixelFormat::grey));
+  out.start();
+  config::CaptureConfig c = webcam();
+  c.input = input;
+  c.fps = 0;
+  capture::V4l2Source src(c);
+  src.start();
+  runtime::FrameRing ring(4);
+  std::atomic<bool> stop{false};
+  std::atomic<int> verified{0}, wrong{0}, capture_failures{0};
+  std::atomic<std::uint64_t> ring_full{0};
+
+  runtime::RtThread cap, servo;
+  cap.start({"cap", runtime::SchedPolicy::fifo, 85}, true, [&] {
+    while (!stop.load(std::memory_order_relaxed)) {
+      std::uint32_t back;
+      while (ring.take_returned(back)) src.requeue(back);
+      FrameView v;
+      const CaptureStatus st = src.next(v, milliseconds(200));
+      if (st != CaptureStatus::ok) {
+        // A timeout can happen when the emulated guest is starved; anything else is a bug.
+        if (st != CaptureStatus::timeout) capture_failures.fetch_add(1);
+        continue;
+      }
+      const runtime::FrameDesc d{v.index, v.sequence, v.timestamp_ns, v.bytesused, v.flags};
+      if (!ring.push(d)) {
+        ring_full.fetch_add(1);
+        src.requeue(v.index);
+      }
+    }
+  });
+  servo.start({"servo", runtime::SchedPolicy::fifo, 80}, true, [&] {
+    std::uint64_t last_seq = 0;
+    bool first = true;
+    while (!stop.load(std::memory_order_relaxed) && verified.load() < 30) {
+      runtime::FrameDesc d;
+      if (!ring.pop_latest(d)) {
+        std::this_thread::sleep_for(milliseconds(2));
+        continue;
+      }
+      FrameView v;
+      v.data = src.pixels(d.buffer);
+      v.width = kW;
+      v.height = kH;
+      v.stride = src.format().luma_stride;
+      const int k = v.data ? identify(v) : -1;
+      if (k >= 0 && matches(v, k) && (first || d.sequence > last_seq)) verified.fetch_add(1);
+      else wrong.fetch_add(1);
+      first = false;
+      last_seq = d.sequence;
+      ring.give_back(d.buffer);
+    }
+  });
+  for (int i = 0; i < 300 && verified.load() < 30; ++i) std::this_thread::sleep_for(milliseconds(50));
+  stop = true;
+  servo.join();
+  cap.join();
+  src.stop();
+  out.stop();
+
+  EXPECT_EQ(cap.report().policy, runtime::SchedPolicy::fifo);
+  EXPECT_EQ(cap.report().priority, 85);
+  EXPECT_EQ(servo.report().policy, runtime::SchedPolicy::fifo);
+  EXPECT_EQ(servo.report().priority, 80);
+  EXPECT_GE(verified.load(), 30);
+  EXPECT_EQ(wrong.load(), 0) << "every frame through the ring is byte-exact and in order";
+  EXPECT_EQ(ring.lost_returns(), 0u);
+  EXPECT_EQ(capture_failures.load(), 0);
+  std::printf("FIGURE pipeline: %d frames byte-exact through cap(FIFO 85) -> ring -> servo(FIFO 80); "
+              "ring skipped %llu, ring full %llu, device drops %llu\n",
+              verified.load(), static_cast<unsigned long long>(ring.skipped()),
+              static_cast<unsigned long long>(ring_full.load()),
+              static_cast<unsigned long long>(src.stats().dropped));
+}
+
+// Stripe frames rendered by the project's simulator (the v_groove scene seen by a
+// 640x480 sensor, the loopback's size) come back byte-exact.
+TEST(Loopback, SimulatorFramesComeBackByteExact) {
+  sim::Scene scene = sim::load_scene(std::string(SEAMTRACK_SOURCE_DIR) + "/config/scenes/v_groove.yaml");
+  scene.sensor.width = kW;
+  scene.sensor.height = kH;
+  scene.sensor.intrinsics.u0 = kW / 2.0;
+  scene.sensor.intrinsics.v0 = kH / 2.0;
+  sim::Renderer renderer(scene);
+  sim::GroundTruth gt = renderer.make_ground_truth();
+  std::vector<std::vector<std::uint8_t>> frames;
+  int seam_in_image = 0;
+  for (int k = 0; k < kPatterns; ++k) {
+    std::vector<std::uint8_t> f(std::size_t(kW) * kH);
+    // The torch off the seam by k * 0.4 mm sideways: each frame's stripe differs.
+    geometry::Pose w_T_e = renderer.pose_on_seam(20.0 + k);
+    w_T_e.translate(geometry::Vec3(0, 0.4 * k, 0));
+    ASSERT_EQ(renderer.render(w_T_e, std::uint64_t(k), {f.data(), kW, kH, kW}, gt), sim::RenderStatus::ok) << k;
+    seam_in_image += gt.seam_point.in_image ? 1 : 0;
+    frames.push_back(std::move(f));
+  }
+  EXPECT_EQ(seam_in_image, kPatterns) << "the rendered stripe shows the seam";
+  for (std::size_t a = 0; a < frames.size(); ++a)
+    for (std::size_t b = a + 1; b < frames.size(); ++b) ASSERT_NE(frames[a], frames[b]) << a << " vs " << b;
+  const int input = vmtest::prepare_capture_loopback();
+  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1, frames);
+  out.start();
+  config::CaptureConfig c = webcam();
+  c.input = input;
+  c.fps = 0;
+  capture::V4l2Source s(c);
+  s.start();
+  std::set<std::size_t> seen;
+  int exact = 0, other = 0;
+  for (int i = 0; i < 30 && exact < 16; ++i) {
+    FrameView v;
+    ASSERT_EQ(s.next(v, milliseconds(3000)), CaptureStatus::ok) << i;
+    std::size_t match = frames.size();
+    for (std::size_t k = 0; k < frames.size() && match == frames.size(); ++k) {
+      bool same = true;
+      for (int y = 0; y < kH && same; ++y)
+        same = std::memcmp(v.data + std::size_t(y) * std::size_t(v.stride), frames[k].data() + std::size_t(y) * kW, kW) == 0;
+      if (same) match = k;
+    }
+    if (match < frames.size()) {
+      ++exact;
+      seen.insert(match);
+    } else {
+      ++other;
+    }
+    ASSERT_TRUE(s.requeue(v.index));
+  }
+  s.stop();
+  out.stop();
+  EXPECT_GE(exact, 16);
+  EXPECT_LE(other, 4) << "only warm-up frames may differ";
+  EXPECT_GE(seen.size(), 4u);
+  std::printf("FIGURE loopback simulator frames: %d byte-exact, %zu distinct, %d other\n", exact, seen.size(), other);
 }
