@@ -1,0 +1,56 @@
+// Simulated calibration sessions with known truth: the stripe simulator
+// (sim::Renderer, flat plate and step block joints) for laser-plane sessions,
+// the V-groove for verification, and rendered chessboards for camera and
+// hand-eye sessions. Every session carries the true sensor in Session::truth.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "seamtrack/calib/board.hpp"
+#include "seamtrack/calib/session.hpp"
+
+namespace seamtrack::calib {
+
+struct LaserSessionOptions {
+  config::SensorConfig truth = config::chapter_sensor();
+  int stripe_views = 7;          // rotations about the lens centre over the plate
+  int block_views = 3;           // the step block, for d (14)-(16)
+  double block_width = 20, block_height = 10;  // mm
+  double max_tilt_deg = 8;
+  bool images = false;           // render frames (points come from the extractor) ...
+  double stripe_noise_px = 0.2;  // ... or exact stripe centres plus this Gaussian noise
+  int column_step = 4;           // points mode: one point every this many columns
+  double read_noise = 2.0;       // images: camera read noise, grey levels
+  std::uint64_t seed = 1;
+};
+
+// Stripe views (role stripe, plate z = 0) share one lens centre; block views (role
+// block) share one orientation, so one d holds for all of them (Session::block_distance).
+Session simulate_laser_session(const LaserSessionOptions& options);
+
+struct BoardSessionOptions {
+  config::SensorConfig truth = config::chapter_sensor();
+  BoardSpec board{9, 6, 4.0};
+  int views = 12;
+  double max_tilt_deg = 35;
+  double noise = 2.0;             // grey levels
+  bool robot = false;             // hand-eye: board fixed in the world, the robot moves
+  std::uint64_t seed = 1;
+};
+Session simulate_board_session(const BoardSessionOptions& options);
+
+struct SeamSessionOptions {
+  config::SensorConfig truth = config::chapter_sensor();
+  int views = 15;                 // measurements along the seam (Table 1 has 15)
+  double step_mm = 15;
+  double read_noise = 2.0;
+  std::uint64_t seed = 1;
+};
+// A V-groove (60 deg, 8 mm deep) along a curved seam, with the true edge and bottom points.
+Session simulate_seam_session(const SeamSessionOptions& options);
+
+// Writes the images of views that hold pixels, then DIR/session.yaml. Returns its path.
+std::string write_session(Session& session, const std::string& dir);
+
+}  // namespace seamtrack::calib

@@ -1,0 +1,121 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "seamtrack/calib/laser_calib.hpp"
+#include "seamtrack/calib/simulate.hpp"
+#include "seamtrack/common/error.hpp"
+
+using namespace seamtrack;
+using calib::PlaneMethod;
+
+namespace {
+
+calib::LaserCalibResult run(const calib::Session& s, PlaneMethod m, double d = 0) {
+  calib::LaserCalibOptions o;
+  o.method = m;
+  o.distance = d;
+  return calib::calibrate_laser_plane(s, *s.truth, o);
+}
+
+}  // namespace
+
+// The chapter's own numbers (§3.2.1): d = 23 mm, d1 = 0.1725 give |c| = 7.5e-3 by (16).
+TEST(RotationMethod, ChapterScaleFromDistance) {
+  EXPECT_NEAR(calib::scale_from_distance(0.1725, 23.0), 7.5e-3, 1e-12);
+  // And (17) with the chapter's a/c, b/c gives its a and b.
+  const double c = -7.5021e-3, a1 = -9.2901e-4 / c, b1 = 2.4430e-2 / c;
+  EXPECT_NEAR(a1 * c, -9.2901e-4, 1e-12);
+  EXPECT_NEAR(b1 * c, 2.4430e-2, 1e-12);
+}
+
+TEST(RotationMethod, BreakDistanceMatchesTriangulation) {
+  const geometry::LaserPlane p{-0.000862, 0.004382, -0.004470};
+  const geometry::Vec2 i(0.01, -0.02), j(-0.03, 0.015);
+  const auto pi = geometry::intersect_ray(p, i), pj = geometry::intersect_ray(p, j);
+  const double d = (pi.point - pj.point).norm();
+  const double d1 = calib::break_distance_unscaled(p.a / p.c, p.b / p.c, i, j);
+  EXPECT_NEAR(calib::scale_from_distance(d1, d), std::abs(p.c), 1e-12);
+}
+
+TEST(RotationMethod, ExactPointsGiveTheTruePlane) {
+  calib::LaserSessionOptions o;
+  o.stripe_noise_px = 0;
+  const auto s = calib::simulate_laser_session(o);
+  const auto r = run(s, PlaneMethod::rotation);
+  ASSERT_TRUE(r.rotation);
+  EXPECT_EQ(r.stripe_views, 7u);
+  EXPECT_LT(r.error_vs_truth->normal_deg, 1e-3);
+  EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-5);
+  EXPECT_LT(r.rotation->lens_centre_spread_mm, 1e-6);
+  // The work plane is the simulator's plate z = 0 seen from the lens centre.
+  EXPECT_NEAR(std::abs(r.rotation->work_plane_normal_w.z()), 1.0, 1e-6);
+  EXPECT_NEAR(r.rotation->work_plane_distance_mm, (s.views[0].w_T_e * s.truth->hand_eye).translation().z(), 1e-3);
+  EXPECT_GT(r.plane.c * s.truth->laser_plane.c, 0);  // sign of c from z > 0
+}
+
+// The figure: 0.2 px stripe noise, normal within 0.05 deg, distance within 0.1 %.
+TEST(RotationMethod, MeetsAccuracyWithStripeNoise) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    calib::LaserSessionOptions o;
+    o.stripe_noise_px = 0.2;
+    o.seed = seed;
+    const auto s = calib::simulate_laser_session(o);
+    const auto r = run(s, PlaneMethod::rotation);
+    EXPECT_LT(r.error_vs_truth->normal_deg, 0.05) << "seed " << seed;
+    EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-3) << "seed " << seed;
+    EXPECT_LT(r.rotation->views[0].rms_mm, 0.05);
+  }
+}
+
+TEST(PlanesMethod, MeetsAccuracyWithStripeNoise) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    calib::LaserSessionOptions o;
+    o.stripe_noise_px = 0.2;
+    o.seed = seed;
+    const auto s = calib::simulate_laser_session(o);
+    const auto r = run(s, PlaneMethod::planes);
+    EXPECT_LT(r.error_vs_truth->normal_deg, 0.05) << "seed " << seed;
+    EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-3) << "seed " << seed;
+  }
+}
+
+TEST(RotationMethod, ErrorInDistanceScalesThePlane) {
+  calib::LaserSessionOptions o;
+  o.stripe_noise_px = 0;
+  const auto s = calib::simulate_laser_session(o);
+  // d 1 % too long: the plane lies 1 % further away, its normal unchanged.
+  const auto r = run(s, PlaneMethod::rotation, s.block_distance * 1.01);
+  EXPECT_NEAR(r.error_vs_truth->distance_rel, 0.01, 1e-4);
+  EXPECT_LT(r.error_vs_truth->normal_deg, 1e-3);
+}
+
+TEST(RotationMethod, RefusesTooFewViewsAndMovingLensCentre) {
+  calib::LaserSessionOptions o;
+  o.stripe_noise_px = 0;
+  auto s = calib::simulate_laser_session(o);
+  auto few = s;
+  few.views.erase(few.views.begin() + 2, few.views.begin() + 7);
+  EXPECT_THROW(run(few, PlaneMethod::rotation), Error);
+  auto moved = s;
+  moved.views[1].w_T_e.pretranslate(geometry::Vec3(0, 0, 5));
+  EXPECT_THROW(run(moved, PlaneMethod::rotation), Error);
+  // The planes method needs no fixed lens centre.
+  EXPECT_NO_THROW(run(moved, PlaneMethod::planes));
+}
+
+TEST(PlaneFit, RansacRejectsOutliers) {
+  const geometry::LaserPlane truth{-0.000862, 0.004382, -0.004470};
+  std::vector<geometry::Vec3> pts;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      const auto hit = geometry::intersect_ray(truth, {-0.1 + 0.01 * i, -0.1 + 0.01 * j});
+      pts.push_back(hit.point);
+    }
+  for (int k = 0; k < 40; ++k) pts[std::size_t(k * 9)] += geometry::Vec3(0, 0, 3.0 + k);
+  const auto f = calib::fit_plane_ransac(pts);
+  EXPECT_EQ(f.outliers, 40u);
+  EXPECT_LT(calib::compare_planes(f.plane, truth).normal_deg, 1e-6);
+  std::vector<geometry::Vec3> line{{0, 0, 100}, {1, 0, 100}, {2, 0, 100}, {3, 0, 100}};
+  EXPECT_THROW(calib::fit_plane_ransac(line), Error);
+}
