@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "seamtrack/calib/camera_calib.hpp"
+#include "seamtrack/calib/simulate.hpp"
+#include "seamtrack/common/error.hpp"
+
+using namespace seamtrack;
+
+namespace {
+
+config::SensorConfig distorted_truth() {
+  auto t = config::chapter_sensor();
+  t.distortion = {-0.35, 0.8, 0.0008, -0.0005, 0};
+  return t;
+}
+
+std::vector<calib::BoardImage> images_of(const calib::Session& s) {
+  std::vector<calib::BoardImage> out;
+  for (const auto& v : s.views) out.push_back({v.name, v.pixels});
+  return out;
+}
+
+}  // namespace
+
+TEST(Board, ParsesSpecAndRefusesBadOnes) {
+  const auto b = calib::parse_board("chessboard:9x6:10mm");
+  EXPECT_EQ(b.cols, 9);
+  EXPECT_EQ(b.rows, 6);
+  EXPECT_DOUBLE_EQ(b.square_mm, 10);
+  EXPECT_EQ(b.text(), "chessboard:9x6:10mm");
+  EXPECT_DOUBLE_EQ(calib::parse_board("chessboard:7x5:2.5mm").square_mm, 2.5);
+  for (const char* bad : {"chessboard:9x6", "checker:9x6:10mm", "chessboard:2x6:10mm", "chessboard:6x6:10mm", "chessboard:9x6:0mm"})
+    EXPECT_THROW(calib::parse_board(bad), Error) << bad;
+}
+
+// The figure: intrinsics within 0.2 % of the focal length.
+TEST(CameraCalibration, RecoversIntrinsicsAndDistortion) {
+  calib::BoardSessionOptions o;
+  o.truth = distorted_truth();
+  const auto s = calib::simulate_board_session(o);
+  const auto r = calib::calibrate_camera(images_of(s), o.board);
+  const auto& t = o.truth.intrinsics;
+  EXPECT_LT(std::abs(r.intrinsics.kx - t.kx) / t.kx, 2e-3);
+  EXPECT_LT(std::abs(r.intrinsics.ky - t.ky) / t.ky, 2e-3);
+  EXPECT_LT(std::abs(r.intrinsics.u0 - t.u0) / t.kx, 2e-3);
+  EXPECT_LT(std::abs(r.intrinsics.v0 - t.v0) / t.kx, 2e-3);
+  EXPECT_LT(r.rms_px, 0.2);
+  // Distortion: the displacement the lens model applies at the image corner, in pixels.
+  // (The principal point trades off against tangential terms and a small camera rotation,
+  // so displacements are compared about each model's own centre.)
+  const geometry::Camera est(r.intrinsics, r.distortion), truth(t, o.truth.distortion);
+  const geometry::Vec2 n((0 - t.u0) / t.kx, (0 - t.v0) / t.ky);
+  const geometry::Vec2 shift_true = (truth.distort(n) - n) * t.kx, shift_est = (est.distort(n) - n) * t.kx;
+  EXPECT_GT(shift_true.norm(), 5.0);
+  EXPECT_LT((shift_est - shift_true).norm(), 0.5);
+  std::size_t used = 0;
+  for (const auto& v : r.views) used += v.used;
+  EXPECT_EQ(used, s.views.size());
+}
+
+TEST(CameraCalibration, RejectsViewsWithoutBoardAndWarnsOnCoverage) {
+  calib::BoardSessionOptions o;
+  o.views = 7;
+  auto s = calib::simulate_board_session(o);
+  auto images = images_of(s);
+  images.push_back({"blank", cv::Mat(576, 768, CV_8UC1, cv::Scalar(90))});
+  const auto r = calib::calibrate_camera(images, o.board);
+  EXPECT_FALSE(r.views.back().used);
+  EXPECT_NE(r.views.back().reason.find("not found"), std::string::npos);
+  // Views only in the image centre: coverage warning.
+  calib::CameraCalibOptions strict;
+  strict.min_coverage = 1.01;
+  EXPECT_FALSE(calib::calibrate_camera(images, o.board, strict).warnings.empty());
+  images.resize(3);
+  EXPECT_THROW(calib::calibrate_camera(images, o.board), Error);
+}
+
+TEST(HandEye, ThreeMethodsRecoverTheTrueTransform) {
+  calib::BoardSessionOptions o;
+  o.robot = true;
+  o.views = 10;
+  const auto s = calib::simulate_board_session(o);
+  const geometry::Camera cam(o.truth.intrinsics, o.truth.distortion);
+  std::vector<geometry::Pose> w_T_e, c_T_b;
+  for (const auto& v : s.views) {
+    std::string why;
+    const auto corners = calib::detect_board(v.pixels, o.board, why);
+    ASSERT_TRUE(corners) << why;
+    w_T_e.push_back(v.w_T_e);
+    c_T_b.push_back(calib::board_pose(*corners, o.board, cam));
+  }
+  const auto r = calib::calibrate_hand_eye(w_T_e, c_T_b);
+  ASSERT_EQ(r.methods.size(), 3u);
+  for (const auto& m : r.methods) {
+    const double rot = Eigen::AngleAxisd(m.e_T_c.linear().transpose() * o.truth.hand_eye.linear()).angle() * 180 / M_PI;
+    EXPECT_LT(rot, 0.1) << m.method;
+    EXPECT_LT((m.e_T_c.translation() - o.truth.hand_eye.translation()).norm(), 1.0) << m.method;
+    EXPECT_LT(m.translation_rms_mm, 1.0) << m.method;
+  }
+  EXPECT_THROW(calib::calibrate_hand_eye(std::span(w_T_e).first(2), std::span(c_T_b).first(2)), Error);
+}
