@@ -95,8 +95,8 @@ SessionView parse_view(const Node& n, std::size_t index, std::vector<std::string
       v.truth.push_back({key, vec3(t->at(key))});
     }
   }
-  const bool has_data = !v.image.empty() || !v.points.empty() || v.c_T_t;
-  if (!has_data) n.fail("a view needs an `image`, `points` or a `target` pose");
+  const bool has_data = !v.image.empty() || !v.points.empty() || v.c_T_t || v.break_points;
+  if (!has_data) n.fail("a view needs an `image`, `points`, `break_points` or a `target` pose");
   return v;
 }
 
