@@ -16,7 +16,10 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
   std::optional<StripeReader> reader;
   std::vector<StripeView> stripes;
   std::vector<BreakPair> pairs;
+  std::vector<BlockStripe> blocks;
   const double d = o.distance > 0 ? o.distance : s.block_distance;
+  const double height = o.height > 0 ? o.height : s.block_height;
+  const bool by_height = o.scale == ScaleFrom::block_height;
   auto normalise = [&](const Vec2& px, std::vector<Vec2>& out) {
     if (const auto q = cam.normalize(px)) out.push_back(*q);
   };
@@ -26,7 +29,7 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
     if (v.role != ViewRole::stripe && v.role != ViewRole::block) continue;
     std::vector<Vec2> px = v.points;
     std::string why;
-    const bool need_image = px.empty() && (v.role == ViewRole::stripe || !v.break_points);
+    const bool need_image = px.empty() && (v.role == ViewRole::stripe || !v.break_points || by_height);
     cv::Mat image;
     if (need_image) {
       if (!reader) reader.emplace(sensor);
@@ -45,7 +48,7 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
       continue;
     }
     std::array<Vec2, 2> b;
-    if (v.break_points) {
+    if (v.break_points && !by_height) {
       b = *v.break_points;
     } else {
       if (image.empty()) {
@@ -58,6 +61,13 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
         continue;
       }
       b = found->points;
+      if (by_height) {
+        BlockStripe bs{v.name, v.w_T_e * sensor.hand_eye, {}, {}, height};
+        for (const auto& p : found->top) normalise(p, bs.top);
+        for (const auto& p : found->plate) normalise(p, bs.plate);
+        blocks.push_back(std::move(bs));
+        continue;
+      }
     }
     std::vector<Vec2> q;
     normalise(b[0], q);
@@ -70,10 +80,11 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
   }
   if (o.progress) o.progress(s.views.size(), s.views.size(), "fit");
   r.stripe_views = stripes.size();
-  r.block_views = pairs.size();
+  r.block_views = pairs.size() + blocks.size();
   if (o.method == PlaneMethod::rotation) {
-    if (!(d > 0)) throw Error("rotation method: the distance d between the break points is not known: give --distance");
-    r.rotation = calibrate_rotation(stripes, pairs, o.rotation);
+    if (!by_height && !(d > 0)) throw Error("rotation method: the distance d between the break points is not known: give --distance");
+    if (by_height && !(height > 0)) throw Error("rotation method: the block height is not known: give --block-height");
+    r.rotation = calibrate_rotation(stripes, pairs, o.rotation, blocks);
     r.plane = r.rotation->plane;
     r.warnings = r.rotation->warnings;
   } else {

@@ -51,7 +51,7 @@ double break_distance_unscaled(double a1, double b1, const Vec2& i, const Vec2& 
 }
 
 RotationResult calibrate_rotation(std::span<const StripeView> views, std::span<const BreakPair> pairs,
-                                  const RotationOptions& o) {
+                                  const RotationOptions& o, std::span<const BlockStripe> blocks) {
   if (views.size() < 3) throw Error("rotation method: needs stripes from at least 3 sensor poses, got " + std::to_string(views.size()));
   if (o.points_per_stripe == 1) throw Error("rotation method: points_per_stripe must be 0 (all) or at least 2");
   RotationResult r;
@@ -92,7 +92,7 @@ RotationResult calibrate_rotation(std::span<const StripeView> views, std::span<c
   if (r.condition > 1e4) r.warnings.push_back(fmt("(13) poorly conditioned (%.3g): tilt the sensor further between poses", r.condition));
 
   // (14)-(16): |c| from the known lengths, least squares over the pairs (d = d1 / |c|).
-  if (pairs.empty()) throw Error("rotation method: no stripe point pair of known distance d for (16)");
+  if (pairs.empty() && blocks.empty()) throw Error("rotation method: no stripe point pair of known distance d for (16)");
   double s_dd = 0, s_d1d1 = 0;
   for (const auto& p : pairs) {
     if (!(p.d > 0)) throw Error("rotation method: pair '" + p.name + "': distance d must be positive");
@@ -101,7 +101,22 @@ RotationResult calibrate_rotation(std::span<const StripeView> views, std::span<c
     r.c_per_pair.push_back(scale_from_distance(d1, p.d));
     s_dd += d1 * p.d, s_d1d1 += d1 * d1;
   }
-  r.d1 = break_distance_unscaled(r.a1, r.b1, pairs[0].i, pairs[0].j);
+  // Blocks: the unscaled height between the top's and the plate's stripe along the work-plane normal.
+  const Vec3 n_w = Vec3(r.A2, r.B2, r.C2).normalized();
+  for (const auto& b : blocks) {
+    if (!(b.height > 0)) throw Error("rotation method: block '" + b.name + "': height must be positive");
+    if (b.top.size() < 2 || b.plate.size() < 2) throw Error("rotation method: block '" + b.name + "': too few top or plate points");
+    const Vec3 n_c = b.w_T_c.linear().transpose() * n_w;
+    auto level = [&](const std::vector<Vec2>& pts) {
+      double sum = 0;
+      for (const auto& q : pts) sum += n_c.dot(ray(q) / (r.a1 * q.x() + r.b1 * q.y() + 1.0));
+      return sum / double(pts.size());
+    };
+    const double h1 = std::abs(level(b.top) - level(b.plate));
+    r.c_per_pair.push_back(scale_from_distance(h1, b.height));
+    s_dd += h1 * b.height, s_d1d1 += h1 * h1;
+  }
+  r.d1 = pairs.empty() ? 0 : break_distance_unscaled(r.a1, r.b1, pairs[0].i, pairs[0].j);
   double c = s_d1d1 / s_dd;
 
   // Sign of c: z = -1 / (c (a1 x + b1 y + 1)) > 0 for the stripe points.

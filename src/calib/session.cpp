@@ -113,7 +113,7 @@ void put_matrix(std::ostream& o, const geometry::Pose& p, const char* indent) {
 
 Session load_session(const std::string& path) {
   const Node root = Node::parse_file(path);
-  root.expect_map().allow_only({"board", "plate", "block_distance", "truth", "views"});
+  root.expect_map().allow_only({"board", "plate", "block_distance", "block_height", "truth", "views"});
   Session s;
   s.source = path;
   s.dir = std::filesystem::path(path).parent_path().string();
@@ -127,6 +127,7 @@ Session load_session(const std::string& path) {
     s.plate_offset = p->get<double>("offset", 0.0) / n.norm();
   }
   if (auto d = root.find("block_distance")) s.block_distance = d->positive();
+  if (auto h = root.find("block_height")) s.block_height = h->positive();
   if (auto t = root.find("truth")) s.truth = config::parse_sensor(*t, notes);
   const Node views = root.at("views");
   views.expect_sequence();
@@ -168,6 +169,10 @@ void save_session(const Session& s, const std::string& path) {
   }
   if (s.block_distance > 0) {
     std::snprintf(buf, sizeof buf, "block_distance: %.12g\n", s.block_distance);
+    o << buf;
+  }
+  if (s.block_height > 0) {
+    std::snprintf(buf, sizeof buf, "block_height: %.12g\n", s.block_height);
     o << buf;
   }
   if (s.truth) {

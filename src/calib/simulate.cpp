@@ -122,6 +122,7 @@ Session simulate_laser_session(const LaserSessionOptions& o) {
     sc.joint.width = o.block_width;
     sc.joint.height = o.block_height;
     sim::Renderer block(sc);
+    s.block_height = o.block_height;
     const double dz[] = {0, 1.5, -1.5, 3, -3, 0.75, -0.75, 2.25};
     for (int k = 0, attempt = 0; k < o.block_views && attempt < 4 * o.block_views + 8; ++attempt) {
       Pose w_T_e = block.pose_on_seam(100 + 7.0 * attempt);
@@ -269,6 +270,43 @@ std::string write_session(Session& s, const std::string& dir) {
   save_session(s, path);
   s.source = path;
   return path;
+}
+
+}  // namespace seamtrack::calib
+
+#include "seamtrack/calib/laser_calib.hpp"
+
+namespace seamtrack::calib {
+
+namespace {
+void accumulate(SweepStats& s, const PlaneError& e, int n) {
+  s.normal_deg_mean += e.normal_deg / n;
+  s.normal_deg_max = std::max(s.normal_deg_max, e.normal_deg);
+  s.distance_pct_mean += 100 * std::abs(e.distance_rel) / n;
+  s.distance_pct_max = std::max(s.distance_pct_max, 100 * std::abs(e.distance_rel));
+}
+}  // namespace
+
+std::vector<SweepRow> sweep_laser_methods(const std::vector<double>& noise_px, const std::vector<double>& d_error_mm,
+                                          int repeats, const LaserSessionOptions& base) {
+  std::vector<SweepRow> rows;
+  for (double noise : noise_px)
+    for (double de : d_error_mm) {
+      SweepRow row{noise, de, {}, {}};
+      for (int k = 1; k <= repeats; ++k) {
+        LaserSessionOptions o = base;
+        o.stripe_noise_px = noise;
+        o.seed = std::uint64_t(k);
+        const Session s = simulate_laser_session(o);
+        LaserCalibOptions lo;
+        lo.distance = s.block_distance + de;
+        accumulate(row.rotation, *calibrate_laser_plane(s, *s.truth, lo).error_vs_truth, repeats);
+        lo.method = PlaneMethod::planes;
+        accumulate(row.planes, *calibrate_laser_plane(s, *s.truth, lo).error_vs_truth, repeats);
+      }
+      rows.push_back(row);
+    }
+  return rows;
 }
 
 }  // namespace seamtrack::calib

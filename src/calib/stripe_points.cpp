@@ -113,6 +113,10 @@ std::optional<BlockBreaks> find_block_breaks(std::span<const Vec2> pts, const cv
 
   BlockBreaks b;
   b.top_rms_px = top.line.rms, b.plate_rms_px = plate.line.rms;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (top.mask[k]) b.top.push_back(pts[k]);
+    if (plate.mask[k]) b.plate.push_back(pts[k]);
+  }
   const vision::Line2& l = top.line;
   double a = INFINITY, z = -INFINITY;
   for (std::size_t k = 0; k < pts.size(); ++k)

@@ -4,6 +4,7 @@
 
 #include "seamtrack/calib/laser_calib.hpp"
 #include "seamtrack/calib/simulate.hpp"
+#include "seamtrack/calib/stripe_points.hpp"
 #include "seamtrack/common/error.hpp"
 
 using namespace seamtrack;
@@ -118,4 +119,38 @@ TEST(PlaneFit, RansacRejectsOutliers) {
   EXPECT_LT(calib::compare_planes(f.plane, truth).normal_deg, 1e-6);
   std::vector<geometry::Vec3> line{{0, 0, 100}, {1, 0, 100}, {2, 0, 100}, {3, 0, 100}};
   EXPECT_THROW(calib::fit_plane_ransac(line), Error);
+}
+
+// End to end from rendered frames: stripe points from the project's extractor, the
+// block's lines found in the image, the scale from the block height.
+TEST(RotationMethod, FromRenderedImagesThroughTheExtractor) {
+  calib::LaserSessionOptions o;
+  o.images = true;
+  const auto s = calib::simulate_laser_session(o);
+  calib::LaserCalibOptions lo;
+  lo.scale = calib::ScaleFrom::block_height;
+  const auto r = calib::calibrate_laser_plane(s, *s.truth, lo);
+  EXPECT_TRUE(r.rejected.empty());
+  EXPECT_EQ(r.block_views, 3u);
+  EXPECT_GT(r.points, 7u * 500u);
+  EXPECT_LT(r.error_vs_truth->normal_deg, 0.05);
+  EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-3);
+  lo.method = PlaneMethod::planes;
+  const auto p = calib::calibrate_laser_plane(s, *s.truth, lo);
+  EXPECT_LT(p.error_vs_truth->normal_deg, 0.05);
+  EXPECT_LT(std::abs(p.error_vs_truth->distance_rel), 1e-3);
+  // The break points are found too (their distance is what (16) needs).
+  lo.method = PlaneMethod::rotation;
+  lo.scale = calib::ScaleFrom::break_points;
+  const auto b = calib::calibrate_laser_plane(s, *s.truth, lo);
+  EXPECT_EQ(b.block_views, 3u);
+  EXPECT_LT(std::abs(b.error_vs_truth->distance_rel), 0.02);
+}
+
+TEST(BlockBreaks, PlainStripeIsNotABlock) {
+  std::vector<geometry::Vec2> line;
+  for (int u = 0; u < 400; ++u) line.emplace_back(u, 100 + 0.1 * u);
+  std::string why;
+  EXPECT_FALSE(calib::find_block_breaks(line, cv::Mat(576, 768, CV_8UC1, cv::Scalar(0)), why));
+  EXPECT_FALSE(why.empty());
 }

@@ -18,9 +18,15 @@ std::string_view to_string(PlaneMethod m) noexcept;
 
 using Progress = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
 
+// What scales the rotation method's plane: the break points' distance d (16), or the
+// block's height between the top's and the plate's stripe lines (block images only).
+enum class ScaleFrom { break_points, block_height };
+
 struct LaserCalibOptions {
   PlaneMethod method = PlaneMethod::rotation;
+  ScaleFrom scale = ScaleFrom::break_points;
   double distance = 0;  // d for (16), mm; 0: the session's block_distance
+  double height = 0;    // block height, mm; 0: the session's block_height
   RotationOptions rotation{};
   PlaneFitOptions fit{};
   Progress progress{};

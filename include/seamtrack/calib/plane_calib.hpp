@@ -36,6 +36,17 @@ struct BreakPair {
   double d = 0;  // mm
 };
 
+// A stripe over a block of known height standing on the work plane, as its top and
+// plate points. The height, measured between the two parallel stripe lines along the
+// work-plane normal that (13) yields, scales the plane like d does in (16), from
+// hundreds of points instead of two segment ends.
+struct BlockStripe {
+  std::string name;
+  geometry::Pose w_T_c = geometry::Pose::Identity();
+  std::vector<geometry::Vec2> top, plate;  // normalised
+  double height = 0;                       // mm
+};
+
 // (16): |c| = d1 / d, d1 the distance of the two points triangulated with a1, b1, c = 1.
 double break_distance_unscaled(double a1, double b1, const geometry::Vec2& i, const geometry::Vec2& j) noexcept;
 inline double scale_from_distance(double d1, double d) noexcept { return d1 / d; }
@@ -55,7 +66,7 @@ struct ViewResidual {
 struct RotationResult {
   double A2 = 0, B2 = 0, C2 = 0, a1 = 0, b1 = 0;  // (13)
   double d1 = 0;                                   // (16), of the first pair
-  std::vector<double> c_per_pair;                  // |c| from each pair alone
+  std::vector<double> c_per_pair;                  // |c| from each pair (then each block) alone
   geometry::LaserPlane plane;                      // (17), sign from z > 0
   geometry::Vec3 work_plane_normal_w = geometry::Vec3::Zero();  // unit, world
   double work_plane_distance_mm = 0;               // of the lens centre from the work plane
@@ -70,7 +81,7 @@ struct RotationResult {
 // Throws seamtrack::Error when the input cannot determine the plane (fewer than
 // three stripes, rotations too alike, no break pair, lens centre moving).
 RotationResult calibrate_rotation(std::span<const StripeView> views, std::span<const BreakPair> pairs,
-                                  const RotationOptions& options = {});
+                                  const RotationOptions& options = {}, std::span<const BlockStripe> blocks = {});
 
 // a x + b y + c z + 1 = 0 fitted to camera-frame points.
 struct PlaneFitOptions {

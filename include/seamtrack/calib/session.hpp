@@ -43,6 +43,7 @@ struct Session {
   std::optional<geometry::Vec3> plate_normal;
   double plate_offset = 0;
   double block_distance = 0;  // d: true distance of the break points, mm (0: not given)
+  double block_height = 0;    // height of the block above the plate, mm (0: not given)
   std::string board;          // chessboard spec, e.g. "chessboard:9x6:10mm"
   std::optional<config::SensorConfig> truth;  // simulated sessions only
 

@@ -54,3 +54,21 @@ Session simulate_seam_session(const SeamSessionOptions& options);
 std::string write_session(Session& session, const std::string& dir);
 
 }  // namespace seamtrack::calib
+
+namespace seamtrack::calib {
+
+// How the two laser-plane methods degrade: `repeats` simulated sessions per row
+// (seeds 1..repeats), the same session for both methods.
+struct SweepStats {
+  double normal_deg_mean = 0, normal_deg_max = 0;
+  double distance_pct_mean = 0, distance_pct_max = 0;  // |relative error| in %
+};
+struct SweepRow {
+  double noise_px = 0;      // stripe (and break point) noise
+  double d_error_mm = 0;    // error added to d (rotation method only: planes does not use d)
+  SweepStats rotation, planes;
+};
+std::vector<SweepRow> sweep_laser_methods(const std::vector<double>& noise_px, const std::vector<double>& d_error_mm,
+                                          int repeats, const LaserSessionOptions& base = {});
+
+}  // namespace seamtrack::calib

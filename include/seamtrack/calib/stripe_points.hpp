@@ -30,6 +30,7 @@ private:
 
 struct BlockBreaks {
   std::array<geometry::Vec2, 2> points{};  // the ends of the stripe on the block top, in image order
+  std::vector<geometry::Vec2> top, plate;  // the stripe points of each line (inliers)
   double top_rms_px = 0, plate_rms_px = 0;
 };
 
