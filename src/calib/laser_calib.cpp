@@ -30,6 +30,7 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
     std::vector<Vec2> px = v.points;
     std::string why;
     const bool need_image = px.empty() && (v.role == ViewRole::stripe || !v.break_points || by_height);
+    if (v.role == ViewRole::block && !by_height && v.break_points) px.clear();  // the given break points suffice
     cv::Mat image;
     if (need_image) {
       if (!reader) reader.emplace(sensor);
@@ -51,7 +52,7 @@ LaserCalibResult calibrate_laser_plane(const Session& s, const config::SensorCon
     if (v.break_points && !by_height) {
       b = *v.break_points;
     } else {
-      if (image.empty()) {
+      if (image.empty() && !by_height) {
         r.rejected.push_back(v.name + ": block view without an image or break_points");
         continue;
       }

@@ -158,6 +158,10 @@ Session simulate_laser_session(const LaserSessionOptions& o) {
         v.image = v.name + ".png";
       } else {
         v.break_points = std::array<Vec2, 2>{noisy(l.pixel, rng, o.stripe_noise_px), noisy(r.pixel, rng, o.stripe_noise_px)};
+        for (int u = 0; u < block.width(); u += std::max(1, o.column_step)) {
+          const float cv = shot.gt.centre_v[std::size_t(u)];
+          if (!std::isnan(cv)) v.points.push_back(Vec2(u, cv + o.stripe_noise_px * rng.gaussian_pair().first));
+        }
       }
       v.truth = {{"left_edge", l.world}, {"right_edge", r.world}};
       s.views.push_back(std::move(v));
@@ -292,7 +296,7 @@ std::vector<SweepRow> sweep_laser_methods(const std::vector<double>& noise_px, c
   std::vector<SweepRow> rows;
   for (double noise : noise_px)
     for (double de : d_error_mm) {
-      SweepRow row{noise, de, {}, {}};
+      SweepRow row{noise, de, {}, {}, {}};
       for (int k = 1; k <= repeats; ++k) {
         LaserSessionOptions o = base;
         o.stripe_noise_px = noise;
@@ -301,6 +305,9 @@ std::vector<SweepRow> sweep_laser_methods(const std::vector<double>& noise_px, c
         LaserCalibOptions lo;
         lo.distance = s.block_distance + de;
         accumulate(row.rotation, *calibrate_laser_plane(s, *s.truth, lo).error_vs_truth, repeats);
+        lo.scale = ScaleFrom::block_height;
+        lo.height = s.block_height + de;
+        accumulate(row.rotation_height, *calibrate_laser_plane(s, *s.truth, lo).error_vs_truth, repeats);
         lo.method = PlaneMethod::planes;
         accumulate(row.planes, *calibrate_laser_plane(s, *s.truth, lo).error_vs_truth, repeats);
       }

@@ -122,6 +122,7 @@ std::optional<BlockBreaks> find_block_breaks(std::span<const Vec2> pts, const cv
   for (std::size_t k = 0; k < pts.size(); ++k)
     if (top.mask[k]) a = std::min(a, l.along(pts[k])), z = std::max(z, l.along(pts[k]));
   if (z - a < 40) return reason = "the top segment is shorter than 40 px", std::nullopt;
+  if (grey.empty()) return b;  // point lists: the two lines only
   // Reference brightness: the middle of the top segment.
   std::vector<double> mid;
   for (double s = a + 0.25 * (z - a); s <= a + 0.75 * (z - a); s += 2) mid.push_back(across_max(grey, l, s));
@@ -143,6 +144,7 @@ std::optional<BlockBreaks> find_block_breaks(std::span<const Vec2> pts, const cv
     if (std::isnan(end)) return reason = "cannot locate an end of the top segment in the image", std::nullopt;
     b.points[std::size_t(side)] = l.at(end);
   }
+  b.has_ends = true;
   return b;
 }
 

@@ -45,7 +45,8 @@ TEST(RotationMethod, ExactPointsGiveTheTruePlane) {
   const auto s = calib::simulate_laser_session(o);
   const auto r = run(s, PlaneMethod::rotation);
   ASSERT_TRUE(r.rotation);
-  EXPECT_EQ(r.stripe_views, 7u);
+  EXPECT_EQ(r.stripe_views, 12u);
+  EXPECT_EQ(r.block_views, 8u);
   EXPECT_LT(r.error_vs_truth->normal_deg, 1e-3);
   EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-5);
   EXPECT_LT(r.rotation->lens_centre_spread_mm, 1e-6);
@@ -57,7 +58,7 @@ TEST(RotationMethod, ExactPointsGiveTheTruePlane) {
 
 // The figure: 0.2 px stripe noise, normal within 0.05 deg, distance within 0.1 %.
 TEST(RotationMethod, MeetsAccuracyWithStripeNoise) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     calib::LaserSessionOptions o;
     o.stripe_noise_px = 0.2;
     o.seed = seed;
@@ -66,6 +67,10 @@ TEST(RotationMethod, MeetsAccuracyWithStripeNoise) {
     EXPECT_LT(r.error_vs_truth->normal_deg, 0.05) << "seed " << seed;
     EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-3) << "seed " << seed;
     EXPECT_LT(r.rotation->views[0].rms_mm, 0.05);
+    calib::LaserCalibOptions lo;
+    lo.scale = calib::ScaleFrom::block_height;
+    const auto h = calib::calibrate_laser_plane(s, *s.truth, lo);
+    EXPECT_LT(std::abs(h.error_vs_truth->distance_rel), 1e-3) << "seed " << seed;
   }
 }
 
@@ -96,7 +101,7 @@ TEST(RotationMethod, RefusesTooFewViewsAndMovingLensCentre) {
   o.stripe_noise_px = 0;
   auto s = calib::simulate_laser_session(o);
   auto few = s;
-  few.views.erase(few.views.begin() + 2, few.views.begin() + 7);
+  few.views.erase(few.views.begin() + 2, few.views.begin() + 12);  // two stripe views and the blocks
   EXPECT_THROW(run(few, PlaneMethod::rotation), Error);
   auto moved = s;
   moved.views[1].w_T_e.pretranslate(geometry::Vec3(0, 0, 5));
@@ -124,8 +129,10 @@ TEST(PlaneFit, RansacRejectsOutliers) {
 // End to end from rendered frames: stripe points from the project's extractor, the
 // block's lines found in the image, the scale from the block height.
 TEST(RotationMethod, FromRenderedImagesThroughTheExtractor) {
-  calib::LaserSessionOptions o;
+  calib::LaserSessionOptions o;  // the chapter's 7 stripes; 3 blocks
   o.images = true;
+  o.stripe_views = 7;
+  o.block_views = 3;
   const auto s = calib::simulate_laser_session(o);
   calib::LaserCalibOptions lo;
   lo.scale = calib::ScaleFrom::block_height;
@@ -133,6 +140,7 @@ TEST(RotationMethod, FromRenderedImagesThroughTheExtractor) {
   EXPECT_TRUE(r.rejected.empty());
   EXPECT_EQ(r.block_views, 3u);
   EXPECT_GT(r.points, 7u * 500u);
+  EXPECT_LT(r.rotation->views[0].rms_mm, 0.01);
   EXPECT_LT(r.error_vs_truth->normal_deg, 0.05);
   EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-3);
   lo.method = PlaneMethod::planes;

@@ -48,21 +48,25 @@ void run(const Args& a) {
 
 struct SweepArgs {
   int repeats = 5;
+  calib::LaserSessionOptions base;
   std::vector<double> noise{0, 0.1, 0.2, 0.5, 1.0};
   std::vector<double> d_error{0, 0.05, 0.2, 0.5};
 };
 
 void sweep(const SweepArgs& a) {
-  std::printf("noise_px  d_err_mm | rotation: normal_deg mean/max   dist_%% mean/max | planes: normal_deg mean/max   dist_%% mean/max\n");
+  std::printf("| noise px | d error mm | rotation (d) normal deg mean/max | distance %% mean/max | rotation (height) "
+              "distance %% mean/max | planes normal deg mean/max | distance %% mean/max |\n|---|---|---|---|---|---|---|\n");
   auto row = [](const calib::SweepRow& r) {
-    std::printf("%8.2f  %8.2f | %10.4f / %-8.4f %8.4f / %-8.4f | %10.4f / %-8.4f %8.4f / %-8.4f\n", r.noise_px,
+    std::printf("| %.2f | %.2f | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f |\n", r.noise_px,
                 r.d_error_mm, r.rotation.normal_deg_mean, r.rotation.normal_deg_max, r.rotation.distance_pct_mean,
-                r.rotation.distance_pct_max, r.planes.normal_deg_mean, r.planes.normal_deg_max, r.planes.distance_pct_mean,
-                r.planes.distance_pct_max);
+                r.rotation.distance_pct_max, r.rotation_height.distance_pct_mean, r.rotation_height.distance_pct_max,
+                r.planes.normal_deg_mean, r.planes.normal_deg_max, r.planes.distance_pct_mean, r.planes.distance_pct_max);
     std::fflush(stdout);
   };
-  for (const auto& r : calib::sweep_laser_methods(a.noise, {0.0}, a.repeats)) row(r);
-  for (const auto& r : calib::sweep_laser_methods({0.2}, a.d_error, a.repeats)) row(r);
+  std::printf("# %d stripe views (max tilt %g deg), %d block views, a point every %d columns, %d sessions per row\n",
+              a.base.stripe_views, a.base.max_tilt_deg, a.base.block_views, a.base.column_step, a.repeats);
+  for (const auto& r : calib::sweep_laser_methods(a.noise, {0.0}, a.repeats, a.base)) row(r);
+  for (const auto& r : calib::sweep_laser_methods({0.2}, a.d_error, a.repeats, a.base)) row(r);
 }
 
 }  // namespace
@@ -86,6 +90,10 @@ void add_simulate(CLI::App& app) {
   w->add_option("--repeats", s->repeats, "sessions per row")->check(CLI::PositiveNumber);
   w->add_option("--noise", s->noise, "pixel noise values")->delimiter(',');
   w->add_option("--d-error", s->d_error, "errors added to d, mm")->delimiter(',');
+  w->add_option("--stripe-views", s->base.stripe_views, "stripe views per session")->check(CLI::Range(3, 50));
+  w->add_option("--block-views", s->base.block_views, "block views per session")->check(CLI::Range(1, 8));
+  w->add_option("--column-step", s->base.column_step, "a stripe point every N columns")->check(CLI::Range(1, 64));
+  w->add_option("--max-tilt", s->base.max_tilt_deg, "largest tilt about the lens centre, deg");
   w->callback([s] { sweep(*s); });
 }
 

@@ -14,13 +14,13 @@ namespace seamtrack::calib {
 
 struct LaserSessionOptions {
   config::SensorConfig truth = config::chapter_sensor();
-  int stripe_views = 7;          // rotations about the lens centre over the plate
-  int block_views = 3;           // the step block, for d (14)-(16)
+  int stripe_views = 12;         // rotations about the lens centre over the plate (the chapter: 7)
+  int block_views = 8;           // the step block, for d (14)-(16)
   double block_width = 20, block_height = 10;  // mm
-  double max_tilt_deg = 8;
+  double max_tilt_deg = 10;
   bool images = false;           // render frames (points come from the extractor) ...
   double stripe_noise_px = 0.2;  // ... or exact stripe centres plus this Gaussian noise
-  int column_step = 4;           // points mode: one point every this many columns
+  int column_step = 1;           // points mode: one point every this many columns
   double read_noise = 2.0;       // images: camera read noise, grey levels
   std::uint64_t seed = 1;
 };
@@ -65,8 +65,8 @@ struct SweepStats {
 };
 struct SweepRow {
   double noise_px = 0;      // stripe (and break point) noise
-  double d_error_mm = 0;    // error added to d (rotation method only: planes does not use d)
-  SweepStats rotation, planes;
+  double d_error_mm = 0;    // error added to d and to the block height (planes uses neither)
+  SweepStats rotation, rotation_height, planes;  // rotation: scaled by d (16); _height: by the block height
 };
 std::vector<SweepRow> sweep_laser_methods(const std::vector<double>& noise_px, const std::vector<double>& d_error_mm,
                                           int repeats, const LaserSessionOptions& base = {});

@@ -30,6 +30,7 @@ private:
 
 struct BlockBreaks {
   std::array<geometry::Vec2, 2> points{};  // the ends of the stripe on the block top, in image order
+  bool has_ends = false;                   // false when no image was given
   std::vector<geometry::Vec2> top, plate;  // the stripe points of each line (inliers)
   double top_rms_px = 0, plate_rms_px = 0;
 };
@@ -38,7 +39,8 @@ struct BlockBreaks {
 // The top's line comes from the stripe points; its two ends are located in the image
 // itself, where the brightness along the line falls to half (sub-pixel, and immune to
 // columns where the extractor chose the plate's stripe over the top's).
-// nullopt, with the reason, when the stripe does not look like that.
+// With an empty image only the two lines are split. nullopt, with the reason, when the
+// stripe does not look like that.
 std::optional<BlockBreaks> find_block_breaks(std::span<const geometry::Vec2> stripe, const cv::Mat& grey,
                                              std::string& reason);
 
