@@ -62,6 +62,7 @@ VerifyResult verify_seam(const Session& s, const config::SensorConfig& sensor, c
     }
     r.rows.push_back(m);
   }
+  if (progress) progress(s.views.size(), s.views.size(), "done");
   if (!r.errors_mm.empty()) r.rms_error_mm = std::sqrt(ss / double(r.errors_mm.size()));
   return r;
 }
