@@ -3,6 +3,7 @@
 #   BUILD_DIR   build tree (default: build)
 #   SANITIZE    '' (default), 'address,undefined' or 'thread'
 #   CTEST_ARGS  extra ctest arguments (e.g. -L geometry)
+#   TARGETS     build only these targets (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -12,9 +13,13 @@ BUILD_DIR=${BUILD_DIR:-build}
 SANITIZE=${SANITIZE:-}
 JOBS=${JOBS:-$(nproc)}
 
+# Sanitizer builds skip the benchmark program: it runs no test.
+BENCH=ON
+[ -n "$SANITIZE" ] && BENCH=OFF
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DSEAMTRACK_WERROR=ON -DSEAMTRACK_SANITIZE="$SANITIZE"
-cmake --build "$BUILD_DIR" -j "$JOBS"
+  -DSEAMTRACK_WERROR=ON -DSEAMTRACK_SANITIZE="$SANITIZE" -DSEAMTRACK_BENCHMARKS="$BENCH"
+# shellcheck disable=SC2086
+cmake --build "$BUILD_DIR" -j "$JOBS" ${TARGETS:+--target $TARGETS}
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
