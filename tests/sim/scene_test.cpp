@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/expected_errors.hpp"
 #include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/scene.hpp"
 
@@ -11,26 +12,8 @@ namespace fs = std::filesystem;
 using namespace seamtrack;
 
 TEST(BadScenes, EachFailsWithItsExactMessage) {
-  const fs::path dir = fs::path(SEAMTRACK_SOURCE_DIR) / "tests/data/bad-scenes";
-  int n = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() != ".yaml") continue;
-    std::ifstream in(entry.path());
-    std::string first;
-    std::getline(in, first);
-    const std::string tag = "# error: ";
-    ASSERT_EQ(first.rfind(tag, 0), 0u) << entry.path() << " has no '# error:' line";
-    std::string expect = first.substr(tag.size());
-    const std::string file = entry.path().string();
-    if (auto pos = expect.find("{file}"); pos != std::string::npos) expect.replace(pos, 6, file);
-    try {
-      sim::load_scene(file);
-      ADD_FAILURE() << entry.path() << " loaded without error";
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(std::string(e.what()), expect) << entry.path();
-    }
-    ++n;
-  }
+  const int n = seamtrack::testing::check_expected_errors(fs::path(SEAMTRACK_SOURCE_DIR) / "tests/data/bad-scenes",
+      [](const std::string& file) { sim::load_scene(file); });
   EXPECT_GE(n, 20);
 }
 
