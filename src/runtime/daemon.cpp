@@ -59,7 +59,6 @@ void Daemon::start() {
       StatusServerConfig{socket_path_, config_.status.mode, config_.status.group,
                          std::size_t(config_.status.max_clients), 4096, 1 << 20},
       [this](const nlohmann::json& req, const Peer& peer) { return handle(req, peer); });
-  status_->start();
 
   if (config_.rt.lock_memory) {
     memory_ = lock_memory(config_.rt.enforce);
@@ -77,6 +76,8 @@ void Daemon::start() {
   robot_thread_.start(config_.rt.robot_io, config_.rt.enforce, [this] { robot_loop(); });
   capture_thread_.start(config_.rt.capture, config_.rt.enforce, [this] { capture_loop(); });
   servo_thread_.start(config_.rt.servo, config_.rt.enforce, [this] { servo_loop(); });
+  // Serve the socket once the threads' reports are final.
+  status_->start();
   for (const RtThread* t : {&capture_thread_, &servo_thread_, &robot_thread_}) {
     const ThreadReport& r = t->report();
     if (r.degraded)
@@ -159,6 +160,12 @@ void Daemon::capture_loop() noexcept {
       continue;
     }
     const capture::CaptureStatus st = source_->next(view, timeout);
+    const capture::CaptureStats cs = source_->stats();
+    published_.cap_delivered.store(cs.frames, std::memory_order_relaxed);
+    published_.cap_dropped.store(cs.dropped, std::memory_order_relaxed);
+    published_.cap_rejected.store(cs.rejected, std::memory_order_relaxed);
+    published_.cap_timeouts.store(cs.timeouts, std::memory_order_relaxed);
+    published_.cap_recoveries.store(cs.recoveries, std::memory_order_relaxed);
     switch (st) {
       case capture::CaptureStatus::ok: {
         camera_stalled_.store(false, std::memory_order_relaxed);
@@ -303,6 +310,9 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
         transition(TrackerState::idle, StateReason::teach_failed, now);
       } else if (teach_count_ >= config_.control.teach_frames) {
         servo_->teach(teach_sum_ / teach_count_);
+        published_.desired_u.store(servo_->desired_pixel().x(), std::memory_order_relaxed);
+        published_.desired_v.store(servo_->desired_pixel().y(), std::memory_order_relaxed);
+        published_.taught.store(true, std::memory_order_release);
         servo_log_.info("taught desired image point ({}, {})", servo_->desired_pixel().x(),
                         servo_->desired_pixel().y());
         transition(TrackerState::idle, StateReason::taught, now);
@@ -436,6 +446,16 @@ void Daemon::robot_loop() noexcept {
     }
     snap.link = cl.link_state();
     snap.reason = cl.link_reason();
+    const robot::ClientCounters& rc = cl.counters();
+    published_.sent.store(rc.sent, std::memory_order_relaxed);
+    published_.retransmissions.store(rc.retransmissions, std::memory_order_relaxed);
+    published_.timeouts.store(rc.timeouts, std::memory_order_relaxed);
+    published_.busy_retries.store(rc.busy_retries, std::memory_order_relaxed);
+    published_.moves_ok.store(rc.moves_ok, std::memory_order_relaxed);
+    published_.moves_failed.store(rc.moves_failed, std::memory_order_relaxed);
+    published_.link_downs.store(rc.link_downs, std::memory_order_relaxed);
+    published_.link.store(snap.link, std::memory_order_relaxed);
+    published_.link_reason.store(snap.reason, std::memory_order_relaxed);
     snap.held = held;
     ++snap.seq;
     robot_box_.write(snap);

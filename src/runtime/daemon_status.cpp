@@ -51,24 +51,27 @@ nlohmann::json Daemon::status_json() const {
                    {"reason", to_string(s.reason)},
                    {"since_s", double(s.since_ns - start_ns_.load()) / 1e9},
                    {"transitions", s.transitions},
-                   {"taught", servo_ && servo_->taught()},
+                   {"taught", published_.taught.load(std::memory_order_acquire)},
                    {"camera", camera_lost_ ? "lost" : camera_stalled_ ? "stalled" : "ok"},
                    {"end_of_stream", end_of_stream_.load()}};
-  if (servo_ && servo_->taught()) j["desired_pixel"] = {servo_->desired_pixel().x(), servo_->desired_pixel().y()};
+  if (published_.taught.load(std::memory_order_acquire))
+    j["desired_pixel"] = {published_.desired_u.load(std::memory_order_relaxed),
+                          published_.desired_v.load(std::memory_order_relaxed)};
   return j;
 }
 
 nlohmann::json Daemon::stats_json() const {
   const double uptime = double(std::max<std::int64_t>(1, (std::chrono::steady_clock::now().time_since_epoch().count() -
                                                          start_ns_.load()))) / 1e9;
-  const capture::CaptureStats cs = source_ ? source_->stats() : capture::CaptureStats{};
-  const robot::ClientCounters rc = client_ ? client_->counters() : robot::ClientCounters{};
+  const Published& p = published_;
+  const auto get = [](const std::atomic<std::uint64_t>& a) { return a.load(std::memory_order_relaxed); };
   return {
       {"uptime_s", uptime},
       {"frames", frames_.load()},
       {"frame_rate_hz", double(frames_.load()) / uptime},
-      {"capture", {{"delivered", cs.frames}, {"dropped", cs.dropped}, {"rejected", cs.rejected},
-                   {"timeouts", cs.timeouts}, {"recoveries", cs.recoveries}}},
+      {"capture", {{"delivered", get(p.cap_delivered)}, {"dropped", get(p.cap_dropped)},
+                   {"rejected", get(p.cap_rejected)}, {"timeouts", get(p.cap_timeouts)},
+                   {"recoveries", get(p.cap_recoveries)}}},
       {"ring", {{"skipped", ring_.skipped()}, {"full_drops", ring_drops_.load()}}},
       {"features", {{"found", features_ok_.load()}, {"missing", features_missing_.load()}}},
       {"commands", commands_.load()},
@@ -81,11 +84,11 @@ nlohmann::json Daemon::stats_json() const {
                    {"frame_to_command", hist_json(frame_to_command_hist_)},
                    {"servo_period", hist_json(servo_period_hist_)},
                    {"robot_round_trip", hist_json(robot_rtt_hist_)}}},
-      {"link", {{"state", client_ ? robot::to_string(client_->link_state()) : "none"},
-                {"reason", client_ ? robot::to_string(client_->link_reason()) : "none"},
-                {"sent", rc.sent}, {"retransmissions", rc.retransmissions}, {"timeouts", rc.timeouts},
-                {"busy_retries", rc.busy_retries}, {"moves_ok", rc.moves_ok}, {"moves_failed", rc.moves_failed},
-                {"link_downs", rc.link_downs}}},
+      {"link", {{"state", robot::to_string(p.link.load(std::memory_order_relaxed))},
+                {"reason", robot::to_string(p.link_reason.load(std::memory_order_relaxed))},
+                {"sent", get(p.sent)}, {"retransmissions", get(p.retransmissions)}, {"timeouts", get(p.timeouts)},
+                {"busy_retries", get(p.busy_retries)}, {"moves_ok", get(p.moves_ok)},
+                {"moves_failed", get(p.moves_failed)}, {"link_downs", get(p.link_downs)}}},
       {"threads", {thread_json(capture_thread_.report()), thread_json(servo_thread_.report()),
                    thread_json(robot_thread_.report())}},
       {"memory_locked", memory_.locked},
@@ -116,6 +119,7 @@ nlohmann::json Daemon::get_key(const std::string& key) const {
 }
 
 nlohmann::json Daemon::set_key(const std::string& key, const std::string& value) {
+  const std::lock_guard lock(live_mutex_);
   if (!is_live_key(key)) {
     try {
       (void)get_key(key);
@@ -156,6 +160,7 @@ nlohmann::json Daemon::set_key(const std::string& key, const std::string& value)
 }
 
 nlohmann::json Daemon::reload() {
+  const std::lock_guard lock(live_mutex_);
   config::Config fresh = config::load_config(options_.config_path);  // throws: nothing changes
   // Restart-only sections must be unchanged.
   std::vector<std::string> refused;
@@ -204,6 +209,7 @@ nlohmann::json Daemon::handle(const nlohmann::json& req, const Peer&) {
   if (cmd == "resume") return queue(OperatorCommand::resume);
   if (cmd == "get") {
     if (!req.contains("key") || !req["key"].is_string()) throw Error("get needs a string \"key\"");
+    const std::lock_guard lock(live_mutex_);
     return {{"key", req["key"]}, {"value", get_key(req["key"])}};
   }
   if (cmd == "set") {

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -103,7 +104,7 @@ private:
   nlohmann::json status_json() const;
   nlohmann::json stats_json() const;
   nlohmann::json set_key(const std::string& key, const std::string& value);
-  nlohmann::json get_key(const std::string& key) const;
+  nlohmann::json get_key(const std::string& key) const;  // caller holds live_mutex_
 
   config::Config config_;
   DaemonOptions options_;
@@ -136,7 +137,11 @@ private:
   std::atomic<bool> finished_{false};
   std::atomic<bool> camera_stalled_{false}, camera_lost_{false}, end_of_stream_{false};
 
-  LiveSettings status_live_{};  // the status thread's copy (get, set, reload)
+  // The non-real-time side's copy (get, set, reload). Status thread and SIGHUP
+  // (main thread) both change it: the mutex keeps them apart; the servo only
+  // reads the mailbox.
+  std::mutex live_mutex_;
+  LiveSettings status_live_{};
 
   // Servo-thread state.
   LiveSettings live_{};
@@ -154,6 +159,18 @@ private:
   std::atomic<std::uint64_t> frames_{0}, ring_drops_{0}, features_ok_{0}, features_missing_{0}, commands_{0},
       holds_{0}, limit_events_{0}, moves_skipped_{0};
   std::atomic<double> last_error_px_{0}, last_error_mm_{0};
+  // Copies for the status thread, published by the thread that owns the original
+  // (the source's and the client's counters are plain fields of their thread).
+  struct Published {
+    std::atomic<std::uint64_t> cap_delivered{0}, cap_dropped{0}, cap_rejected{0}, cap_timeouts{0},
+        cap_recoveries{0};
+    std::atomic<std::uint64_t> sent{0}, retransmissions{0}, timeouts{0}, busy_retries{0}, moves_ok{0},
+        moves_failed{0}, link_downs{0};
+    std::atomic<robot::LinkState> link{robot::LinkState::down};
+    std::atomic<robot::LinkReason> link_reason{robot::LinkReason::starting};
+    std::atomic<bool> taught{false};
+    std::atomic<double> desired_u{0}, desired_v{0};
+  } published_;
   std::atomic<std::uint64_t> heartbeat_[3]{};
   std::uint64_t seen_heartbeat_[3]{};
   std::atomic<std::int64_t> start_ns_{0};
