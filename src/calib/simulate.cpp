@@ -182,8 +182,9 @@ Session simulate_board_session(const BoardSessionOptions& o) {
   // Distance at which the board spans about 60 % of the image width.
   const double board_w = (o.board.cols + 1) * o.board.square_mm;
   const double z = board_w * o.truth.intrinsics.kx / (0.6 * o.truth.width);
-  // Hand-eye: the board lies fixed in the world, below the robot.
-  const Pose w_T_b = geometry::make_pose(Mat3::Identity(), Vec3(800, 0, 0));
+  // Hand-eye: the board lies fixed on the table, its z axis down, so the camera
+  // (on the board's -z side) looks down at it from above.
+  const Pose w_T_b = geometry::make_pose(Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix(), Vec3(800, 0, 0));
   for (int attempt = 0; attempt < 2000 && int(s.views.size()) < o.views; ++attempt) {
     const double t = o.max_tilt_deg * kDeg;
     // Tilt about the board centre, then place it anywhere the corners stay inside.
