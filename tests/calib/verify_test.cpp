@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "seamtrack/calib/laser_calib.hpp"
 #include "seamtrack/calib/report.hpp"
@@ -68,5 +69,30 @@ TEST(Session, SavedSessionLoadsBackTheSame) {
   EXPECT_NEAR(back.block_distance, s.block_distance, 1e-9);
   ASSERT_TRUE(back.truth);
   EXPECT_NEAR(back.truth->laser_plane.c, s.truth->laser_plane.c, 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Session, BadEntriesNameFileLineAndKey) {
+  const auto dir = std::filesystem::temp_directory_path() / "seamtrack_calib_badsession_test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "s.yaml").string();
+  auto load = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    return calib::load_session(path);
+  };
+  const auto ok = load("views:\n  - robot_xyz_rpy_deg: [100, 0, 300, 0, 0, 90]\n    points: [[1, 2], [3, 4]]\n");
+  EXPECT_NEAR(ok.views[0].w_T_e.translation().x(), 100, 1e-12);
+  EXPECT_NEAR(ok.views[0].w_T_e.linear()(1, 0), 1, 1e-12);  // Rz(90 deg): x -> y
+  try {
+    load("views:\n  - robot_xyz_rpy_deg: [0, 0, 0, 0, 0, 0]\n    points: [[1, 2]]\n    colour: red\n");
+    FAIL() << "unknown key accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(e.key().find("colour"), std::string::npos);
+  }
+  EXPECT_THROW(load("views:\n  - points: [[1, 2]]\n"), ConfigError);  // no robot pose
+  EXPECT_THROW(load("views:\n  - robot_xyz_rpy_deg: [0, 0, 0, 0, 0, 0]\n"), ConfigError);  // no data
+  EXPECT_THROW(load("views:\n  - robot_xyz_rpy_deg: [0, 0, 0, 0, 0, 0]\n    points: [[1, 2]]\n    role: laser\n"), ConfigError);
+  EXPECT_THROW(load("block_distance: -3\nviews:\n  - robot_xyz_rpy_deg: [0, 0, 0, 0, 0, 0]\n    points: [[1, 2]]\n"), ConfigError);
   std::filesystem::remove_all(dir);
 }
