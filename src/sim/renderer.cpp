@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "seamtrack/geometry/pose.hpp"
 #include "seamtrack/sim/random.hpp"
@@ -17,7 +20,7 @@ using geometry::Vec3;
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kMaxSamples = 16384;
-constexpr std::size_t kNoiseTable = std::size_t(1) << 20;
+constexpr std::size_t kNoiseTable = std::size_t(1) << 18;
 constexpr double kFwhmPerSigma = 2.3548200450309493;
 // Cross-section coordinates (right, up) of a world point in a seam frame.
 Vec2 local(const SeamFrame& f, const Vec3& p) noexcept {
@@ -75,16 +78,23 @@ Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
   light_.assign(std::size_t(w_) * std::size_t(h_), 0.0f);
   clean_v_.assign(std::size_t(w_), 0.0f);
   glow_col_.assign(std::size_t(w_), 0.0f);
+  row_.assign(std::size_t(w_), 0.0f);
+  ramp_.resize(std::size_t(w_));
+  for (int u = 0; u < w_; ++u) ramp_[std::size_t(u)] = float(scene_.optics.gradient_u * (u - w_ / 2.0));
   halo_col_.assign(std::size_t(w_), 0.0f);
   glow_row_.assign(std::size_t(h_), 0.0f);
   halo_row_.assign(std::size_t(h_), 0.0f);
   noise_.resize(kNoiseTable);
+  speckle_.resize(kSpeckleTable);
   SplitMix rng(scene_.seed ^ 0x6e6f697365ull);
   for (std::size_t i = 0; i < kNoiseTable; i += 2) {
     const auto [a, b] = rng.gaussian_pair();
     noise_[i] = float(a);
     noise_[i + 1] = float(b);
   }
+  // Speckle: a small table (stays in cache) of 1 + c n, n ~ N(0, 1), cut at 0.
+  for (std::size_t i = 0; i < kSpeckleTable; ++i)
+    speckle_[i] = std::max(0.0f, 1.0f + float(scene_.optics.speckle) * noise_[(i * 7919) & (kNoiseTable - 1)]);
 }
 
 GroundTruth Renderer::make_ground_truth() const {
@@ -127,10 +137,11 @@ bool Renderer::locate(double y, double z, double s0, Hit& hit) const noexcept {
   double h0 = plane_n_w_.dot(path_.frame(s0).point(y, z)) + plane_d_w_;
   double s1 = s0 - h0 / plane_slope_;
   for (int i = 0; i < 16; ++i) {
-    const Vec3 p = path_.frame(s1).point(y, z);
+    const SeamFrame f = path_.frame(s1);
+    const Vec3 p = f.point(y, z);
     const double h1 = plane_n_w_.dot(p) + plane_d_w_;
     if (std::abs(h1) < 1e-9) {
-      hit = {s1, p};
+      hit = {s1, p, f};
       return true;
     }
     const double den = h1 - h0;
@@ -141,8 +152,12 @@ bool Renderer::locate(double y, double z, double s0, Hit& hit) const noexcept {
   return false;
 }
 
+bool Renderer::far_outside(const Vec2& px) const noexcept {
+  return px.x() < -60 || px.x() > w_ + 60 || px.y() < -60 || px.y() > h_ + 60;
+}
+
 bool Renderer::sees(const Profile& p, const Hit& hit, double y, double z, std::size_t seg, bool laser) const noexcept {
-  const SeamFrame f = path_.frame(hit.s);
+  const SeamFrame& f = hit.frame;
   const Vec3 eye = laser ? Vec3(w_T_c_ * laser_c_) : Vec3(w_T_c_.translation());
   if (seg < p.size) {
     const Vec2 n2 = segment_normal(p.segments[seg]);
@@ -164,7 +179,9 @@ double Renderer::dirt_factor(double s, double y) const noexcept {
 void Renderer::sample_profile(const Profile& p) noexcept {
   const auto& o = scene_.optics;
   const double kx = sensor_.camera().intrinsics().kx;
-  const double step = 0.35 * nominal_depth_ / kx;  // mm per ~0.35 px at the nominal distance
+  // ~0.6 px apart at the nominal distance: planar faces project to straight lines, so
+  // the centre line is exact between samples; beads bring their own vertices.
+  const double step = 0.6 * nominal_depth_ / kx;
   const double sigma0 = o.fwhm_px / kFwhmPerSigma;
   const double atten = scene_.disturbances.smoke.enabled ? 1.0 - scene_.disturbances.smoke.density : 1.0;
   const Vec3 laser_w = w_T_c_ * laser_c_;
@@ -179,11 +196,16 @@ void Renderer::sample_profile(const Profile& p) noexcept {
     const Vec2 n2 = segment_normal(seg);
     for (int k = 0; k <= n; ++k) {
       if (k == n && !last_of_piece) break;  // the next segment starts here
+      // Far outside the image: stride ahead (the projection moves < 1 px per step).
+      if (k > 0 && k < n - 8 && n_samples_ > 0 && far_outside(samples_[n_samples_ - 1].pixel) &&
+          samples_[n_samples_ - 1].segment == i) k += 7;
       if (n_samples_ >= samples_.size()) return;
       const Vec2 q = seg.a + (seg.b - seg.a) * (double(k) / n);
       Sample& sm = samples_[n_samples_++];
       sm.segment = std::uint16_t(i);
       sm.ok = false;
+      sm.pixel = Vec2(-1e9, -1e9);
+      sm.profile = q;
       Hit hit{};
       if (!locate(q.x(), q.y(), s_guess, hit)) continue;
       s_guess = hit.s;
@@ -195,55 +217,69 @@ void Renderer::sample_profile(const Profile& p) noexcept {
       sm.pixel = *px;
       if (px->x() < -8 || px->x() > w_ + 8 || px->y() < -8 || px->y() > h_ + 8) continue;
       if (!sees(p, hit, q.x(), q.y(), i, true) || !sees(p, hit, q.x(), q.y(), i, false)) continue;
-      const SeamFrame f = path_.frame(hit.s);
+      const SeamFrame& f = hit.frame;
       const Vec3 n3 = n2.x() * f.right() + n2.y() * f.up;
       const Vec3 to_laser = laser_w - hit.world;
       const double r = to_laser.norm();
       const double incidence = n3.dot(to_laser) / r;
       sm.intensity = float(o.peak * seg.albedo * dirt_factor(hit.s, q.x()) * incidence * (r0 / r) * atten);
       const double dz = o.defocus_px_per_mm * (pc.z() - nominal_depth_ - o.focus_offset);
-      sm.sigma = float(std::sqrt(sigma0 * sigma0 + dz * dz));
+      sm.sigma = float(std::sqrt(sigma0 * sigma0 + dz * dz + o.blur_px * o.blur_px));
       sm.ok = true;
     }
   }
 }
 
 void Renderer::add_reflections(const Profile& p) noexcept {
+  // The camera sees the stripe mirrored in the shiny groove walls: for a wall A and a
+  // lit stripe point Q, the mirror point M on A lies on the line from the camera's
+  // mirror image C' (across A's plane) to Q. M is imaged where A is, off the stripe,
+  // as a second, dimmer stripe (the reflections of the chapter's Fig. 7b).
   n_reflected_ = 0;
   const auto& rs = scene_.disturbances.reflection;
   if (!rs.enabled) return;
-  const Vec3 laser_w = w_T_c_ * laser_c_, cam_w = w_T_c_.translation();
-  for (std::size_t i = 0; i < n_samples_; ++i) {
-    const Sample& sm = samples_[i];
-    Sample& out = reflected_[n_reflected_];
-    out.ok = false;
-    out.segment = std::uint16_t(p.size + sm.segment);  // keeps runs apart from direct light
-    if (sm.ok && p.segments[sm.segment].specular) {
-      // Mirror the incoming laser ray in the cross-section and follow it to the next surface.
-      const SeamFrame f = path_.frame(sm.s);
-      const Vec2 q = local(f, sm.world), l = local(f, laser_w);
-      const Vec2 n2 = segment_normal(p.segments[sm.segment]);
-      const Vec2 din = (q - l).normalized(), dr = din - 2 * din.dot(n2) * n2;
-      std::size_t j = 0;
-      const double t = p.cast(q, dr, sm.segment, j);
-      if (t > 0) {
-        const Vec2 hit2 = q + t * dr;
-        const Vec3 world = f.point(hit2.x(), hit2.y());
-        const Vec3 nj = segment_normal(p.segments[j]).x() * f.right() + segment_normal(p.segments[j]).y() * f.up;
-        if (nj.dot(cam_w - world) > 0 && !p.blocked(hit2, local(f, cam_w), j)) {
-          if (auto px = sensor_.camera().project(c_T_w_ * world)) {
-            out.pixel = *px;
-            out.world = world;
-            out.s = sm.s;
-            out.sigma = sm.sigma * 1.3f;  // a mirror of a rough surface blurs
-            out.intensity = float(sm.intensity * rs.ratio * -dr.dot(segment_normal(p.segments[j])));
-            out.segment = std::uint16_t(p.size + j);
-            out.ok = out.intensity > 0;
-          }
-        }
-      }
+  const Vec3 cam_w = w_T_c_.translation();
+  const Vec2 cam2 = local(path_.frame(seam_s_), cam_w);  // for a quick 2-D rejection
+  for (std::size_t a = 0; a < p.size; ++a) {
+    const auto& mirror = p.segments[a];
+    const Vec2 e = mirror.b - mirror.a;
+    if (!mirror.specular || e.norm() < 1.0) continue;  // bead facets are too small to mirror a stripe
+    const Vec2 n2 = segment_normal(mirror);
+    for (std::size_t i = 0; i < n_samples_ && n_reflected_ < reflected_.size(); ++i) {
+      const Sample& q = samples_[i];
+      Sample& out = reflected_[n_reflected_++];
+      out.ok = false;
+      out.segment = std::uint16_t(p.size + a);
+      if (!q.ok || q.segment == a) continue;
+      // In the cross-section first (exact for a straight seam): Q in front of A, and the
+      // line from the mirrored camera to Q crossing A inside its extent.
+      if ((q.profile - mirror.a).dot(n2) <= 0) continue;
+      const Vec2 c2 = cam2 - 2 * (cam2 - mirror.a).dot(n2) * n2;
+      const double d0 = (c2 - mirror.a).dot(n2), d1 = (q.profile - mirror.a).dot(n2);
+      const double tc = (c2 + (q.profile - c2) * (d0 / (d0 - d1)) - mirror.a).dot(e) / e.squaredNorm();
+      if (!(tc > -0.05 && tc < 1.05)) continue;
+      const SeamFrame f = path_.frame(q.s);
+      const Vec3 n3 = n2.x() * f.right() + n2.y() * f.up;
+      const Vec3 a3 = f.point(mirror.a.x(), mirror.a.y());
+      if ((cam_w - a3).dot(n3) <= 0 || (q.world - a3).dot(n3) <= 0) continue;  // both in front of the mirror
+      const Vec3 cm = cam_w - 2 * (cam_w - a3).dot(n3) * n3;
+      const double den = (q.world - cm).dot(n3);
+      if (den == 0) continue;
+      const Vec3 m = cm + ((a3 - cm).dot(n3) / den) * (q.world - cm);
+      const Vec2 m2 = local(f, m);
+      const double t = (m2 - mirror.a).dot(e) / e.squaredNorm();
+      if (t <= 0.02 || t >= 0.98) continue;
+      if (p.blocked(m2, local(f, cam_w), a) || p.blocked(m2, local(f, q.world), a)) continue;
+      const auto px = sensor_.camera().project(c_T_w_ * m);
+      if (!px || far_outside(*px)) continue;
+      out.pixel = *px;
+      out.world = m;
+      out.s = q.s;
+      out.sigma = q.sigma * 1.4f;  // a rough mirror blurs
+      out.intensity = float(q.intensity * rs.ratio);
+      out.ok = true;
     }
-    if (++n_reflected_ >= reflected_.size()) break;
+    if (n_reflected_ < reflected_.size()) reflected_[n_reflected_++].ok = false;  // ends this mirror's run
   }
 }
 
@@ -266,7 +302,7 @@ void Renderer::ground_truth_line(GroundTruth& gt) noexcept {
     const auto& sa = profile_.segments[a.segment];
     const bool same_piece = sa.piece == profile_.segments[b.segment].piece;
     const double du = b.pixel.x() - a.pixel.x();
-    if (!same_piece || du == 0) continue;
+    if (!same_piece || du == 0 || far_outside(a.pixel) || far_outside(b.pixel)) continue;
     const int u0 = int(std::floor(std::min(a.pixel.x(), b.pixel.x()))) + 1;
     const int u1 = int(std::floor(std::max(a.pixel.x(), b.pixel.x())));
     for (int u = std::max(u0, 0); u <= std::min(u1, w_ - 1); ++u) {
@@ -349,39 +385,47 @@ void Renderer::geometric_centre(GroundTruth& gt) const noexcept {
 void Renderer::draw_column_gauss(int u, double v, double sn, double sf, double peak, bool far_down) noexcept {
   if (u < 0 || u >= w_ || peak <= 0) return;
   const double s_up = far_down ? sn : sf, s_down = far_down ? sf : sn;
-  const int v0 = std::max(0, int(std::floor(v - 3.5 * s_up))), v1 = std::min(h_ - 1, int(std::ceil(v + 3.5 * s_down)));
-  const double speckle = scene_.optics.speckle;
-  for (int y = v0; y <= v1; ++y) {
-    const double d = y - v, s = d < 0 ? s_up : s_down;
-    float val = float(peak * std::exp(-0.5 * d * d / (s * s)));
-    const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(u);
-    if (speckle > 0) val *= std::max(0.0f, 1.0f + float(speckle) * noise_[(idx * 0x9E3779B1u + speckle_seed_) & (kNoiseTable - 1)]);
-    light_[idx] = std::max(light_[idx], val);
+  const int vc = int(std::floor(v));
+  // Walk out from the centre both ways; exp(-d^2/2s^2) by recurrence (two multiplies a pixel).
+  for (int side = 0; side < 2; ++side) {
+    const double s = side == 0 ? s_up : s_down, step = side == 0 ? -1.0 : 1.0;
+    int y = side == 0 ? vc : vc + 1;
+    const double d0 = y - v;
+    const int n = int(std::ceil(3.5 * s)) + 1;
+    double g = peak * std::exp(-0.5 * d0 * d0 / (s * s));
+    double r = std::exp(-(2 * d0 * step + 1) / (2 * s * s));  // g(d0 + step) / g(d0)
+    const double q = std::exp(-1 / (s * s));
+    for (int k = 0; k < n; ++k, y += int(step), g *= r, r *= q) {
+      if (y < 0 || y >= h_) break;
+      const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(u);
+      light_[idx] = std::max(light_[idx], float(g) * speckle_at(idx));
+    }
   }
 }
 
 void Renderer::draw_row_gauss(int v, double u, double sigma, double peak) noexcept {
   if (v < 0 || v >= h_ || peak <= 0) return;
   const int u0 = std::max(0, int(std::floor(u - 3.5 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(u + 3.5 * sigma)));
-  const double speckle = scene_.optics.speckle;
   for (int x = u0; x <= u1; ++x) {
     const double d = x - u;
-    float val = float(peak * std::exp(-0.5 * d * d / (sigma * sigma)));
     const std::size_t idx = std::size_t(v) * std::size_t(w_) + std::size_t(x);
-    if (speckle > 0) val *= std::max(0.0f, 1.0f + float(speckle) * noise_[(idx * 0x9E3779B1u + speckle_seed_) & (kNoiseTable - 1)]);
-    light_[idx] = std::max(light_[idx], val);
+    light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d * d / (sigma * sigma))) * speckle_at(idx));
   }
 }
 
 void Renderer::draw_disc(const Vec2& c, double sigma, double peak) noexcept {
+  if (!(c.x() > -50 && c.x() < w_ + 50 && c.y() > -50 && c.y() < h_ + 50)) return;  // also keeps the int casts defined
   const int u0 = std::max(0, int(std::floor(c.x() - 3 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(c.x() + 3 * sigma)));
   const int v0 = std::max(0, int(std::floor(c.y() - 3 * sigma))), v1 = std::min(h_ - 1, int(std::ceil(c.y() + 3 * sigma)));
-  for (int y = v0; y <= v1; ++y)
-    for (int x = u0; x <= u1; ++x) {
-      const double d2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
-      const std::size_t idx = std::size_t(y) * std::size_t(w_) + std::size_t(x);
-      light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d2 / (sigma * sigma))));
-    }
+  if (u1 < u0 || v1 < v0 || u1 - u0 >= 64) return;
+  // Separable: exp(-(x^2 + y^2) / 2s^2) = exp(-x^2 / 2s^2) exp(-y^2 / 2s^2).
+  float gx[64];
+  for (int x = u0; x <= u1; ++x) gx[x - u0] = float(peak * std::exp(-0.5 * (x - c.x()) * (x - c.x()) / (sigma * sigma)));
+  for (int y = v0; y <= v1; ++y) {
+    const float gy = float(std::exp(-0.5 * (y - c.y()) * (y - c.y()) / (sigma * sigma)));
+    float* row = light_.data() + std::size_t(y) * std::size_t(w_);
+    for (int x = u0; x <= u1; ++x) row[x] = std::max(row[x], gx[x - u0] * gy);
+  }
 }
 
 void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
@@ -468,7 +512,7 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
       const double bend = 0.02 * (2 * rng.uniform() - 1);
       Vec2 p = start, dd = dir;
       for (double t = 0; t < len; t += 0.5) {
-        draw_disc(p, 0.7, peak * (1 - 0.5 * t / len));
+        draw_disc(p, std::hypot(0.7, scene_.optics.blur_px), peak * (1 - 0.5 * t / len));
         dd = (dd + bend * Vec2(-dd.y(), dd.x())).normalized();
         p += 0.5 * dd;
       }
@@ -476,26 +520,48 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
   }
 }
 
+// Rounds and clips a row to 8 bits (the sensor saturates at 255). The compiler does
+// not vectorise the float clamp under IEEE rules, so SSE2 does it explicitly.
+static void to_grey(const float* acc, std::uint8_t* row, std::size_t w) noexcept {
+  std::size_t u = 0;
+#if defined(__SSE2__)
+  const __m128 lo = _mm_setzero_ps(), hi = _mm_set1_ps(255.0f);
+  for (; u + 16 <= w; u += 16) {
+    __m128i q[4];
+    for (int k = 0; k < 4; ++k)
+      q[k] = _mm_cvtps_epi32(_mm_min_ps(_mm_max_ps(_mm_loadu_ps(acc + u + 4 * std::size_t(k)), lo), hi));
+    const __m128i a = _mm_packs_epi32(q[0], q[1]), b = _mm_packs_epi32(q[2], q[3]);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + u), _mm_packus_epi16(a, b));
+  }
+#endif
+  for (; u < w; ++u) {
+    const float x = acc[u] > 0.0f ? acc[u] : 0.0f;
+    row[u] = std::uint8_t(std::lrint(x < 255.0f ? x : 255.0f));
+  }
+}
+
 void Renderer::compose(std::uint64_t seed, ImageView out) noexcept {
   const auto& o = scene_.optics;
   SplitMix rng(seed ^ 0x636f6d70ull);
-  const bool noisy = o.shot_noise > 0 || o.read_noise > 0;
-  const float shot = float(o.shot_noise), read = float(o.read_noise);
-  const float gu = float(o.gradient_u), cu = float(w_ / 2.0);
+  const bool noisy = o.shot_noise > 0 || o.read_noise > 0, glow = glow_a_ > 0 || halo_a_ > 0;
+  const float shot = float(o.shot_noise), read = float(o.read_noise), gain = float(o.gain);
+  const std::size_t w = std::size_t(w_);
+  float* acc = row_.data();
+  // Straight loops over one row each, so the compiler vectorises them.
   for (int v = 0; v < h_; ++v) {
-    const float base = float(o.background + o.gradient_v * (v - h_ / 2.0) - o.black_level) + veil_;
-    const float gr = glow_a_ * glow_row_[std::size_t(v)], hr = halo_a_ * halo_row_[std::size_t(v)];
-    const float* light = light_.data() + std::size_t(v) * std::size_t(w_);
-    std::uint8_t* row = out.data + v * out.stride;
-    const float* n1 = noise_.data() + (rng.next() & (kNoiseTable - 1 - 2 * std::size_t(w_)));
-    const float* n2 = n1 + w_;
-    for (int u = 0; u < w_; ++u) {
-      float x = base + gu * (float(u) - cu) + light[u];
-      if (gr > 0 || hr > 0) x += gr * glow_col_[std::size_t(u)] + hr * halo_col_[std::size_t(u)];
-      if (noisy) x += std::sqrt(std::max(x, 0.0f) * shot) * n1[u] + read * n2[u];
-      x = std::clamp(x, 0.0f, 255.0f);
-      row[u] = std::uint8_t(x + 0.5f);
+    const float base = float(o.background + o.gradient_v * (v - h_ / 2.0) - o.black_level) + gain * veil_;
+    const float* light = light_.data() + std::size_t(v) * w;
+    for (std::size_t u = 0; u < w; ++u) acc[u] = base + ramp_[u] + gain * light[u];
+    if (glow) {
+      const float gr = gain * glow_a_ * glow_row_[std::size_t(v)], hr = gain * halo_a_ * halo_row_[std::size_t(v)];
+      for (std::size_t u = 0; u < w; ++u) acc[u] += gr * glow_col_[u] + hr * halo_col_[u];
     }
+    if (noisy) {
+      const float* n1 = noise_.data() + (rng.next() & (kNoiseTable - 1 - 2 * w));
+      const float* n2 = n1 + w;
+      for (std::size_t u = 0; u < w; ++u) acc[u] += std::sqrt(std::max(acc[u], 0.0f) * shot) * n1[u] + read * n2[u];
+    }
+    to_grey(acc, out.data + v * out.stride, w);
   }
 }
 
