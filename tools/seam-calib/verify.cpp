@@ -34,15 +34,14 @@ void run(const Args& a) {
              r.max_error_mm, r.max_error_mm <= a.tolerance ? "PASS" : "FAIL");
     set_exit_code(r.max_error_mm <= a.tolerance ? 0 : 3);
   }
-  std::vector<calib::ResidualSeries> series;
-  const char* names[3] = {"edge 1", "bottom", "edge 2"};
-  for (int i = 0; i < 3; ++i) {
-    calib::ResidualSeries rs{names[i], {}};
+  // Signed error per world axis (edge, bottom, edge of every stop): offsets show as bands.
+  std::vector<calib::ResidualSeries> series{{"x error", {}}, {"y error", {}}, {"z error", {}}};
+  for (int axis = 0; axis < 3; ++axis)
     for (const auto& m : r.rows)
-      if (m.ok && m.has_truth) rs.values.push_back((m.world[std::size_t(i)] - m.truth[std::size_t(i)]).norm());
-    series.push_back(rs);
-  }
-  a.out.emit(t, calib::to_json(r), nullptr, "", "verify: |measured - truth| per point", "mm", series);
+      if (m.ok && m.has_truth)
+        for (int i = 0; i < 3; ++i)
+          series[std::size_t(axis)].values.push_back(m.world[std::size_t(i)](axis) - m.truth[std::size_t(i)](axis));
+  a.out.emit(t, calib::to_json(r), nullptr, "", "verify: measured - truth per world axis (edge, bottom, edge per stop)", "mm", series);
 }
 
 }  // namespace
