@@ -24,10 +24,22 @@ calib::LaserCalibResult run(const calib::Session& s, PlaneMethod m, double d = 0
 // The chapter's own numbers (§3.2.1): d = 23 mm, d1 = 0.1725 give |c| = 7.5e-3 by (16).
 TEST(RotationMethod, ChapterScaleFromDistance) {
   EXPECT_NEAR(calib::scale_from_distance(0.1725, 23.0), 7.5e-3, 1e-12);
-  // And (17) with the chapter's a/c, b/c gives its a and b.
-  const double c = -7.5021e-3, a1 = -9.2901e-4 / c, b1 = 2.4430e-2 / c;
-  EXPECT_NEAR(a1 * c, -9.2901e-4, 1e-12);
-  EXPECT_NEAR(b1 * c, 2.4430e-2, 1e-12);
+}
+
+// The chapter's §3.2 camera and calibrated plane as the truth: the rotation method
+// recovers a, b and c, including the negative sign of c, from 7 stripes as in §3.2.1.
+TEST(RotationMethod, RecoversTheChaptersPlane) {
+  calib::LaserSessionOptions o;
+  o.truth.intrinsics = {2620.5, 2619.1, 408.4, 312.2};
+  o.truth.laser_plane = {-9.2901e-4, 2.4430e-2, -7.5021e-3};
+  o.stripe_views = 7;
+  o.stripe_noise_px = 0;
+  o.block_width = 8, o.block_height = 5;  // the plane is 39 mm from the camera: a small field
+  const auto s = calib::simulate_laser_session(o);
+  const auto r = run(s, PlaneMethod::rotation);
+  EXPECT_NEAR(r.plane.a, -9.2901e-4, 1e-7);
+  EXPECT_NEAR(r.plane.b, 2.4430e-2, 1e-6);
+  EXPECT_NEAR(r.plane.c, -7.5021e-3, 1e-6);
 }
 
 TEST(RotationMethod, BreakDistanceMatchesTriangulation) {
