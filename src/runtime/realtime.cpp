@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
@@ -83,7 +85,23 @@ RtThread::~RtThread() {
 void* RtThread::trampoline(void* self) {
   auto* t = static_cast<RtThread*>(self);
   pthread_setname_np(pthread_self(), t->report_.name.c_str());
-  prefault_stack(t->prefault_);
+  // Prefault no more than what is left below this frame, with a margin: static
+  // TLS (large under the sanitizers) sits at the top of the thread's stack.
+  std::size_t room = t->prefault_;
+  pthread_attr_t attr;
+  if (pthread_getattr_np(pthread_self(), &attr) == 0) {
+    void* lo = nullptr;
+    std::size_t size = 0;
+    if (pthread_attr_getstack(&attr, &lo, &size) == 0) {
+      const auto here = reinterpret_cast<std::uintptr_t>(&room);
+      const auto bottom = reinterpret_cast<std::uintptr_t>(lo);
+      const std::size_t left = here > bottom ? here - bottom : 0;
+      const std::size_t margin = 64 * 1024;
+      room = left > margin ? std::min(room, left - margin) : 0;
+    }
+    pthread_attr_destroy(&attr);
+  }
+  prefault_stack(room);
   // Read back from inside: the thread may finish before start() could ask.
   int policy = 0;
   sched_param sp{};

@@ -10,6 +10,11 @@ if(SEAMTRACK_SANITIZE)
   target_compile_options(seamtrack_options INTERFACE
     -fsanitize=${SEAMTRACK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(seamtrack_options INTERFACE -fsanitize=${SEAMTRACK_SANITIZE})
+  # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++ (std::regex,
+  # std::function) once the sanitizers instrument it; the normal build keeps it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(seamtrack_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # seamtrack_stage(NAME SOURCES... [DEPS ...]) -> library seamtrack_<NAME>
