@@ -32,7 +32,7 @@ geometry::Pose parse_rigid_transform(const Node& node, std::vector<std::string>&
   const Node last = node[3];
   for (std::size_t j = 0; j < 4; ++j) {
     const double want = j == 3 ? 1.0 : 0.0;
-    if (m(3, Eigen::Index(j)) != want) last[j].fail(j == 3 ? "bottom row must be [0, 0, 0, 1]" : "bottom row must be [0, 0, 0, 1]");
+    if (m(3, Eigen::Index(j)) != want) last[j].fail("bottom row must be [0, 0, 0, 1]");
   }
   const geometry::Mat3 r = m.topLeftCorner<3, 3>();
   const auto check = geometry::check_rotation(r);
