@@ -1,5 +1,10 @@
 # Tests mirror the stages: tests/<stage>/. tests/fuzz holds libFuzzer targets,
-# tests/vm the QEMU guest harness.
+# tests/vm the QEMU guest harness, tests/support what several stages' tests share.
+
+# Linked into a test binary, this replaces operator new/delete to count allocations.
+add_library(seamtrack_alloc_counter OBJECT support/alloc_counter.cpp)
+target_link_libraries(seamtrack_alloc_counter PRIVATE seamtrack_options)
+
 foreach(stage IN LISTS SEAMTRACK_STAGES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})

@@ -226,13 +226,14 @@ void StatusServer::run() noexcept {
           if (got == 0) c.closing = true;
           break;
         }
-        std::size_t pos;
-        while ((pos = c.in.find('\n')) != std::string::npos) {
-          std::string line = c.in.substr(0, pos);
-          c.in.erase(0, pos + 1);
+        // One erase per read, not per line: a burst of requests stays linear.
+        std::size_t begin = 0;
+        for (std::size_t pos; (pos = c.in.find('\n', begin)) != std::string::npos; begin = pos + 1) {
+          std::string line = c.in.substr(begin, pos - begin);
           if (!line.empty() && line.back() == '\r') line.pop_back();
           if (!line.empty()) handle_line(c, line);
         }
+        c.in.erase(0, begin);
         if (c.in.size() > config_.max_line) {
           bad_.fetch_add(1, std::memory_order_relaxed);
           reply(c, {{"ok", false}, {"error", "request line longer than " + std::to_string(config_.max_line) + " bytes"}});

@@ -2,24 +2,10 @@
 // results on every transport, counted by a per-thread operator new hook.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <new>
 #include <string>
 
+#include "../support/alloc_counter.hpp"
 #include "sim_harness.hpp"
-
-namespace {
-thread_local bool counting = false;
-thread_local std::size_t allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace seamtrack::robot;
 using namespace seamtrack::robot::testing;
@@ -53,17 +39,19 @@ TEST_P(SteadyState, MovesAllocateNothingOnTheClientThread) {
     }
   };
   run(5);  // connect, first probe
-  counting = true;  // the hook is live: this one is seen
+  using seamtrack::test::AllocationScope;
   {
+    AllocationScope probe(AllocationScope::Threads::this_one);  // the hook is live: this one is seen
     std::string s(100, 'x');  // too long for the small-string buffer
     asm volatile("" : : "r"(s.data()) : "memory");
+    ASSERT_EQ(probe.count(), 1u);
   }
-  counting = false;
-  ASSERT_EQ(allocations, 1u);
-  allocations = 0;
-  counting = true;
-  run(40);
-  counting = false;
+  std::size_t allocations = 0;
+  {
+    AllocationScope scope(AllocationScope::Threads::this_one);
+    run(40);
+    allocations = scope.count();
+  }
   sim.stop();
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(done, 45);

@@ -92,7 +92,8 @@ TEST(StatusServer, ClientThatNeverReadsIsDroppedOthersServed) {
   for (int i = 0; i < 2000; ++i) burst += req;
   // Never read the replies: the server's queue for it overflows and it is dropped.
   std::size_t sent = 0;
-  for (int round = 0; round < 200 && f.server.counters().dropped_clients == 0; ++round) {
+  // Bounded by bytes, not time: a slow (sanitized) server still overflows at last.
+  for (int round = 0; round < 4000 && f.server.counters().dropped_clients == 0; ++round) {
     const ssize_t n = send(flood, burst.data(), burst.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n > 0) sent += std::size_t(n);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

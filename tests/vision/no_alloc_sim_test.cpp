@@ -6,7 +6,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "alloc_counter.hpp"
+#include "../support/alloc_counter.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 #include "sim_frames.hpp"

@@ -2,7 +2,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "alloc_counter.hpp"
+#include "../support/alloc_counter.hpp"
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/config/config.hpp"
 #include "seamtrack/vision/pipeline.hpp"

@@ -16,7 +16,13 @@ JOBS=${JOBS:-$(nproc)}
 # Sanitizer builds skip the benchmark program: it runs no test.
 BENCH=ON
 [ -n "$SANITIZE" ] && BENCH=OFF
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# ccache, where installed, only speeds up rebuilds; nothing needs it.
+LAUNCHER=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+  LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${LAUNCHER[@]}" \
   -DSEAMTRACK_WERROR=ON -DSEAMTRACK_SANITIZE="$SANITIZE" -DSEAMTRACK_BENCHMARKS="$BENCH"
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j "$JOBS" ${TARGETS:+--target $TARGETS}
