@@ -140,14 +140,19 @@ void Daemon::capture_loop() noexcept {
   const auto timeout = std::chrono::milliseconds(config_.capture.timeout_ms);
   const std::int64_t reopen_ns = std::int64_t(config_.capture.reopen_interval_ms) * 1'000'000;
   std::int64_t next_reopen = 0;
+  int in_flight = 0;  // buffers pushed to the servo and not yet given back
   capture::FrameView view;
   while (running_.load(std::memory_order_acquire)) {
     heartbeat_[0].fetch_add(1, std::memory_order_relaxed);
     std::uint32_t back;
-    while (ring_.take_returned(back)) source_->requeue(back);
+    while (ring_.take_returned(back)) {
+      --in_flight;
+      if (!camera_lost_.load(std::memory_order_relaxed)) source_->requeue(back);
+    }
     if (camera_lost_.load(std::memory_order_relaxed)) {
       const std::int64_t now = mono_ns();
-      if (now >= next_reopen) {
+      // recover() unmaps the buffers: not while the servo may still read one.
+      if (now >= next_reopen && in_flight == 0) {
         next_reopen = now + reopen_ns;
         if (source_->recover()) {
           camera_lost_ = false;
@@ -176,6 +181,7 @@ void Daemon::capture_loop() noexcept {
           ring_drops_.fetch_add(1, std::memory_order_relaxed);
           break;
         }
+        ++in_flight;
         const std::uint64_t one = 1;
         if (write(frame_event_, &one, sizeof one) < 0) {
         }
@@ -195,6 +201,7 @@ void Daemon::capture_loop() noexcept {
       case capture::CaptureStatus::device_lost:
       case capture::CaptureStatus::error:
         cap_log_.error("camera {}: recovering", capture::to_string(st));
+        camera_losses_.fetch_add(1, std::memory_order_relaxed);
         camera_lost_ = true;
         camera_stalled_ = true;
         next_reopen = 0;
@@ -227,7 +234,10 @@ void Daemon::servo_loop() noexcept {
     const bool active = st == TrackerState::tracking || st == TrackerState::teach;
     if (active && robot_.link == robot::LinkState::down && st == TrackerState::tracking)
       transition(TrackerState::hold, StateReason::link_down, now);
-    if (active && camera_lost_.load(std::memory_order_relaxed))
+    const std::uint64_t losses = camera_losses_.load(std::memory_order_relaxed);
+    const bool lost_since = losses != seen_camera_losses_;
+    seen_camera_losses_ = losses;
+    if (active && (lost_since || camera_lost_.load(std::memory_order_relaxed)))
       transition(TrackerState::hold, StateReason::camera_lost, now);
     else if (active && camera_stalled_.load(std::memory_order_relaxed))
       transition(TrackerState::hold, StateReason::camera_stalled, now);

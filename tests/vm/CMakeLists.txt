@@ -9,5 +9,15 @@ function(seamtrack_vmtest name)
   target_compile_definitions(vmtest-${name} PRIVATE SEAMTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-seamtrack_vmtest(v4l2 SOURCES v4l2/vivid.cpp v4l2/v4l2_vmtest.cpp DEPS seamtrack_capture seamtrack_runtime seamtrack_sim Threads::Threads)
+# vivid control and simulator frames for the loopback, shared by the V4L2 and seamd tests.
+add_library(seamtrack_vmtest_vivid STATIC v4l2/vivid.cpp v4l2/sim_frames.cpp)
+target_include_directories(seamtrack_vmtest_vivid PUBLIC v4l2)
+target_link_libraries(seamtrack_vmtest_vivid PUBLIC seamtrack_options seamtrack_sim seamtrack_config Threads::Threads)
+target_compile_definitions(seamtrack_vmtest_vivid PRIVATE SEAMTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+seamtrack_vmtest(v4l2 SOURCES v4l2/v4l2_vmtest.cpp
+  DEPS seamtrack_vmtest_vivid seamtrack_capture seamtrack_runtime seamtrack_vision Threads::Threads)
 seamtrack_vmtest(rt SOURCES rt/rt_vmtest.cpp DEPS seamtrack_runtime Threads::Threads)
+# seamd itself (rt.enforce, vivid loopback, up6-sim on vcan0), driven through seamctl.
+seamtrack_vmtest(seamd SOURCES seamd/seamd_vmtest.cpp DEPS seamtrack_vmtest_vivid seamtrack_runtime Threads::Threads)
+add_dependencies(vmtest-seamd seamd seamctl up6-sim)

@@ -136,6 +136,10 @@ private:
   std::atomic<bool> running_{false};
   std::atomic<bool> finished_{false};
   std::atomic<bool> camera_stalled_{false}, camera_lost_{false}, end_of_stream_{false};
+  // Counts device losses, so the servo holds even when the capture thread
+  // recovered before the servo looked (a reopen takes a few ms).
+  std::atomic<std::uint64_t> camera_losses_{0};
+  std::uint64_t seen_camera_losses_ = 0;  // servo thread
 
   // The non-real-time side's copy (get, set, reload). Status thread and SIGHUP
   // (main thread) both change it: the mutex keeps them apart; the servo only

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <cstring>
@@ -17,8 +18,8 @@
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/runtime/frame_ring.hpp"
 #include "seamtrack/runtime/realtime.hpp"
-#include "seamtrack/sim/renderer.hpp"
-#include "seamtrack/sim/scene.hpp"
+#include "seamtrack/vision/pipeline.hpp"
+#include "sim_frames.hpp"
 #include "vivid.hpp"
 
 using namespace seamtrack;
@@ -266,6 +267,42 @@ INSTANTIATE_TEST_SUITE_P(Formats, Loopback,
                                          config::PixelFormat::yuyv),
                          [](const auto& p) { return std::string(config::to_string(p.param)); });
 
+// With the output stopped, vivid keeps capturing but draws its own test pattern:
+// a stopped writer is not a stalled camera (docs/testing.md).
+TEST(Loopback, StoppedOutputGivesTestPatternFramesNotAStall) {
+  const int input = vmtest::prepare_capture_loopback();
+  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1,
+                             output_frames(config::PixelFormat::grey));
+  out.start();
+  config::CaptureConfig c = webcam();
+  c.input = input;
+  c.fps = 0;
+  capture::V4l2Source s(c);
+  s.start();
+  int ours = 0;
+  for (int i = 0; i < 20 && ours < 3; ++i) {
+    FrameView v;
+    ASSERT_EQ(s.next(v, milliseconds(3000)), CaptureStatus::ok) << i;
+    if (identify(v) >= 0 && matches(v, identify(v))) ++ours;
+    ASSERT_TRUE(s.requeue(v.index));
+  }
+  ASSERT_EQ(ours, 3) << "the loopback runs";
+  out.stop();
+  int after = 0, pattern_frames = 0;
+  for (int i = 0; i < 12; ++i) {
+    FrameView v;
+    const CaptureStatus st = s.next(v, milliseconds(1000));
+    ASSERT_EQ(st, CaptureStatus::ok) << "frame " << i << " after the output stopped: " << capture::to_string(st);
+    ++after;
+    // A few frames already filled may still be ours; the rest are vivid's own.
+    if (!(identify(v) >= 0 && matches(v, identify(v)))) ++pattern_frames;
+    ASSERT_TRUE(s.requeue(v.index));
+  }
+  EXPECT_GE(pattern_frames, after - 4);
+  std::printf("FIGURE output stopped: %d of %d following frames are vivid's test pattern, no timeout\n",
+              pattern_frames, after);
+}
+
 TEST(Faults, DroppedBuffersAreCountedFromSequenceGaps) {
   capture::V4l2Source s(webcam());
   s.start();
@@ -465,29 +502,22 @@ TEST(Pipeline, LoopbackFramesThroughCaptureThreadAndFrameRing) {
 }
 
 // Stripe frames rendered by the project's simulator (the v_groove scene seen by a
-// 640x480 sensor, the loopback's size) come back byte-exact.
-TEST(Loopback, SimulatorFramesComeBackByteExact) {
-  sim::Scene scene = sim::load_scene(std::string(SEAMTRACK_SOURCE_DIR) + "/config/scenes/v_groove.yaml");
-  scene.sensor.width = kW;
-  scene.sensor.height = kH;
-  scene.sensor.intrinsics.u0 = kW / 2.0;
-  scene.sensor.intrinsics.v0 = kH / 2.0;
-  sim::Renderer renderer(scene);
-  sim::GroundTruth gt = renderer.make_ground_truth();
-  std::vector<std::vector<std::uint8_t>> frames;
+// 640x480 sensor, the loopback's size) come back byte-exact, and the vision
+// pipeline finds the seam in the captured buffers where the ground truth has it.
+TEST(Loopback, SimulatorFramesComeBackByteExactAndTheSeamIsFound) {
+  // The torch 1 mm further along and 0.4 mm further sideways in each frame: each stripe differs.
+  const vmtest::SimFrames sf = vmtest::render_sim_frames(kPatterns, 1.0, 0.4);
+  const auto& frames = sf.frames;
   int seam_in_image = 0;
-  for (int k = 0; k < kPatterns; ++k) {
-    std::vector<std::uint8_t> f(std::size_t(kW) * kH);
-    // The torch off the seam by k * 0.4 mm sideways: each frame's stripe differs.
-    geometry::Pose w_T_e = renderer.pose_on_seam(20.0 + k);
-    w_T_e.translate(geometry::Vec3(0, 0.4 * k, 0));
-    ASSERT_EQ(renderer.render(w_T_e, std::uint64_t(k), {f.data(), kW, kH, kW}, gt), sim::RenderStatus::ok) << k;
-    seam_in_image += gt.seam_point.in_image ? 1 : 0;
-    frames.push_back(std::move(f));
-  }
+  for (const auto& p : sf.seam) seam_in_image += p.in_image ? 1 : 0;
   EXPECT_EQ(seam_in_image, kPatterns) << "the rendered stripe shows the seam";
   for (std::size_t a = 0; a < frames.size(); ++a)
     for (std::size_t b = a + 1; b < frames.size(); ++b) ASSERT_NE(frames[a], frames[b]) << a << " vs " << b;
+  config::VisionConfig vc;
+  vc.joint = config::JointType::v_groove;
+  vision::Pipeline pipeline(vc, vmtest::loopback_sensor());
+  vision::FrameResult r = pipeline.make_result();
+
   const int input = vmtest::prepare_capture_loopback();
   vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1, frames);
   out.start();
@@ -497,7 +527,8 @@ TEST(Loopback, SimulatorFramesComeBackByteExact) {
   capture::V4l2Source s(c);
   s.start();
   std::set<std::size_t> seen;
-  int exact = 0, other = 0;
+  int exact = 0, other = 0, found = 0;
+  double sum2_px = 0, max_px = 0, sum2_mm = 0, max_mm = 0;
   for (int i = 0; i < 30 && exact < 16; ++i) {
     FrameView v;
     ASSERT_EQ(s.next(v, milliseconds(3000)), CaptureStatus::ok) << i;
@@ -511,6 +542,18 @@ TEST(Loopback, SimulatorFramesComeBackByteExact) {
     if (match < frames.size()) {
       ++exact;
       seen.insert(match);
+      // Each frame on its own (the frames jump by 0.4 mm; a sequence would gate them).
+      pipeline.reset();
+      pipeline.process(vision::ImageView{v.data, v.width, v.height, std::size_t(v.stride)}, r);
+      EXPECT_TRUE(r.ok()) << "frame " << i << " (render " << match << "): " << vision::to_string(r.status) << " "
+                          << r.reason;
+      if (r.ok()) {
+        ++found;
+        const double e_px = (r.seam.uv - sf.seam[match].pixel).norm();
+        const double e_mm = (r.seam.xyz - sf.seam[match].camera).norm();
+        sum2_px += e_px * e_px, sum2_mm += e_mm * e_mm;
+        max_px = std::max(max_px, e_px), max_mm = std::max(max_mm, e_mm);
+      }
     } else {
       ++other;
     }
@@ -521,5 +564,12 @@ TEST(Loopback, SimulatorFramesComeBackByteExact) {
   EXPECT_GE(exact, 16);
   EXPECT_LE(other, 4) << "only warm-up frames may differ";
   EXPECT_GE(seen.size(), 4u);
-  std::printf("FIGURE loopback simulator frames: %d byte-exact, %zu distinct, %d other\n", exact, seen.size(), other);
+  EXPECT_EQ(found, exact) << "the seam is found in every looped-back frame";
+  // The clean-frame accuracy targets of the vision stage (tests/vision/accuracy_test.cpp).
+  EXPECT_LE(max_px, 1.0) << "seam pixel against the ground truth";
+  EXPECT_LE(max_mm, 0.1) << "seam point (camera frame, mm) against the ground truth";
+  const double n = found > 0 ? found : 1;
+  std::printf("FIGURE loopback simulator frames: %d byte-exact, %zu distinct, %d other; seam found in %d, "
+              "error vs ground truth RMS %.3f px (max %.3f), 3-D RMS %.4f mm (max %.4f)\n",
+              exact, seen.size(), other, found, std::sqrt(sum2_px / n), max_px, std::sqrt(sum2_mm / n), max_mm);
 }
