@@ -66,26 +66,42 @@ int main(int argc, char** argv) {
     check(pump(client, [&] { collect(); return res.count(st) > 0; }, std::chrono::seconds(5)) && res[st].ok() &&
               res[st].status.servo_on(),
           "status read");
-    // Receive filters: the host socket must not see its own block of IDs
-    // (another socket's frames in 0x300..0x307 would otherwise arrive).
-    {
-      auto probe = open_socketcan(iface, so.can_ids.gateway_base);
+    // Receive filters, both sides: a socket filtered for one block of IDs must not
+    // see the other block (vcan delivers every frame to every other socket).
+    // own_id: a frame of the listened block to send too (0: rely on the traffic), so
+    // that "nothing foreign arrived" is not merely "nothing arrived".
+    auto leaks = [&](std::uint32_t listen_base, std::uint32_t foreign_id, std::uint32_t own_id) {
+      auto probe = open_socketcan(iface, listen_base);
       can_frame f{};
-      f.can_id = so.can_ids.host_base + can::off::kHostBeat;
+      f.can_id = foreign_id;
       f.len = 1;
       auto other = open_socketcan(iface, 0x7F8);
       other->write(f);
+      if (own_id != 0) {
+        f.can_id = own_id;  // a HOST_BEAT: harmless to the gateway
+        other->write(f);
+      }
       pollfd p{probe->fd(), POLLIN, 0};
-      bool leaked = false;
+      bool leaked = false, own = false;
       const TimePoint end = Clock::now() + std::chrono::milliseconds(200);
       while (Clock::now() < end)
         if (::poll(&p, 1, 20) > 0) {
           can_frame g;
-          while (probe->read(g))
-            if ((g.can_id & CAN_SFF_MASK) == f.can_id) leaked = true;
+          while (probe->read(g)) {
+            const std::uint32_t id = g.can_id & CAN_SFF_MASK;
+            if (id == foreign_id) leaked = true;
+            if ((id & 0x7F8) == listen_base) own = true;
+          }
         }
-      check(!leaked, "receive filter keeps host-side IDs out");
-    }
+      return std::pair{leaked, own};
+    };
+    const auto host_side = leaks(so.can_ids.gateway_base, so.can_ids.host_base + can::off::kHostBeat, 0);
+    check(!host_side.first, "host-side receive filter keeps host IDs out");
+    check(host_side.second, "host-side socket receives the gateway's frames (its beats)");
+    const auto gw_side = leaks(so.can_ids.host_base, so.can_ids.gateway_base + can::off::kGatewayBeat,
+                               so.can_ids.host_base + can::off::kHostBeat);
+    check(!gw_side.first, "gateway-side receive filter keeps gateway IDs out");
+    check(gw_side.second, "gateway-side socket receives a host frame");
     // Interface down mid-run: the link must go down and the gateway must hold.
     check(std::system(("ip link set " + iface + " down").c_str()) == 0, "ip link set down");
     pump(client, [&] { collect(); return client.link_state() == LinkState::down; }, std::chrono::seconds(5));
