@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "fd.hpp"
+#include "hostctrl_request.hpp"
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/robot/channels.hpp"
 #include "seamtrack/robot/hostctrl.hpp"
@@ -19,18 +20,6 @@ namespace seamtrack::robot {
 namespace {
 
 using hostctrl::Command;
-
-Command command_for(const Request& r) noexcept {
-  switch (r.kind) {
-    case Request::Kind::move: return Command::imov;
-    case Request::Kind::status: return Command::rstats;
-    case Request::Kind::position: return Command::rposc;
-    case Request::Kind::hold: return Command::hold;
-    case Request::Kind::servo: return Command::svon;
-    case Request::Kind::reset: return Command::reset;
-  }
-  return Command::rstats;
-}
 
 class HostCtrlChannel final : public Channel {
 public:
@@ -45,11 +34,8 @@ public:
   short events() const noexcept override { return state_ == State::connecting ? POLLOUT : POLLIN; }
 
   SendResult send(const Request& r, bool, TimePoint now) noexcept override {
-    command_ = command_for(r);
-    hostctrl::CommandArgs a;
-    a.move = r.move;
-    a.on = r.on;
-    data_len_ = hostctrl::format_data(data_, command_, a);
+    command_ = hostctrl_command(r);
+    data_len_ = hostctrl::format_data(data_, command_, hostctrl_args(r));
     if (data_len_ == hostctrl::kUnsupported) return SendResult::unsupported;
     kind_ = r.kind;
     outstanding_ = true;

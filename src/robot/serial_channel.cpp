@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "fd.hpp"
+#include "hostctrl_request.hpp"
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/robot/channels.hpp"
 #include "seamtrack/robot/hostctrl.hpp"
@@ -89,12 +90,8 @@ public:
   int fd() const noexcept override { return fd_.get(); }
 
   SendResult send(const Request& r, bool, TimePoint now) noexcept override {
-    hostctrl::CommandArgs a;
-    a.move = r.move;
-    a.on = r.on;
-    const Command c = command(r);
     char body[300];
-    const std::size_t n = hostctrl::format_serial_body(body, c, a);
+    const std::size_t n = hostctrl::format_serial_body(body, hostctrl_command(r), hostctrl_args(r));
     if (n == hostctrl::kUnsupported) return SendResult::unsupported;
     link_.take_send_result();
     if (!link_.send("01,000", {body, n}, now)) return SendResult::failed;
@@ -136,18 +133,6 @@ public:
   const bsc::Link& link() const noexcept { return link_; }
 
 private:
-  static Command command(const Request& r) noexcept {
-    switch (r.kind) {
-      case Request::Kind::move: return Command::imov;
-      case Request::Kind::status: return Command::rstats;
-      case Request::Kind::position: return Command::rposc;
-      case Request::Kind::hold: return Command::hold;
-      case Request::Kind::servo: return Command::svon;
-      case Request::Kind::reset: return Command::reset;
-    }
-    return Command::rstats;
-  }
-
   void write(std::span<const std::uint8_t> b) noexcept override {
     // A tty write of a few hundred bytes completes; a failure shows up as a link timeout.
     const ssize_t w = ::write(fd_.get(), b.data(), b.size());
