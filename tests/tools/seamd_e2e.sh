@@ -21,22 +21,28 @@ YAML
 "$BIN/up6-sim" --udp 127.0.0.1:$PORT > "$T/up6.log" 2>&1 & SIM_PID=$!
 "$BIN/seamd" --config "$T/seamd.yaml" > "$T/seamd.log" 2>&1 & SEAMD_PID=$!
 C() { "$BIN/seamctl" --socket "$T/seamd.sock" "$@"; }
-for _ in $(seq 50); do [ -S "$T/seamd.sock" ] && break; sleep 0.1; done
-[ -S "$T/seamd.sock" ] || fail "no status socket"
+# Generous bounds, not timings: under TSan on a loaded machine start-up takes long.
+for _ in $(seq 1200); do
+  [ -S "$T/seamd.sock" ] && break
+  kill -0 "$SEAMD_PID" 2>/dev/null || fail "seamd exited before serving"
+  sleep 0.1
+done
+[ -S "$T/seamd.sock" ] || fail "no status socket after 120 s"
 
 state() { C --json status | python3 -c 'import json,sys; print(json.load(sys.stdin)["state"])'; }
-wait_state() { for _ in $(seq 50); do [ "$(state)" = "$1" ] && return 0; sleep 0.1; done; fail "state $(state), wanted $1"; }
+wait_state() { for _ in $(seq 300); do [ "$(state)" = "$1" ] && return 0; sleep 0.1; done; fail "state $(state), wanted $1"; }
 
 [ "$(state)" = idle ] || fail "not idle at start"
-C start >/dev/null; sleep 0.3
+C start >/dev/null
+for _ in $(seq 300); do C --json status | grep -q '"reason":"not taught: teach first"' && break; sleep 0.1; done
 C --json status | grep -q '"reason":"not taught: teach first"' || fail "start before teach was not refused"
 C teach >/dev/null
-for _ in $(seq 50); do C --json status | grep -q '"taught":true' && break; sleep 0.1; done
+for _ in $(seq 300); do C --json status | grep -q '"taught":true' && break; sleep 0.1; done
 C --json status | grep -q '"taught":true' || fail "teach did not record a point"
 C start >/dev/null; wait_state tracking
-sleep 1.5
-ok=$(C --json stats | python3 -c 'import json,sys; s=json.load(sys.stdin); print(s["link"]["moves_ok"])')
-[ "$ok" -gt 10 ] || fail "only $ok moves acknowledged"
+moves_ok() { C --json stats | python3 -c 'import json,sys; s=json.load(sys.stdin); print(s["link"]["moves_ok"])'; }
+for _ in $(seq 300); do ok=$(moves_ok); [ "$ok" -gt 10 ] && break; sleep 0.1; done
+[ "$ok" -gt 10 ] || fail "only $ok moves acknowledged in 30 s"
 C hold >/dev/null; wait_state hold
 C resume >/dev/null; wait_state tracking
 C set control.kp 0.4 >/dev/null || fail "live set refused"
