@@ -354,9 +354,10 @@ TEST_F(Seamd, StalledCameraHoldsWithinTheTimeoutAndRecovers) {
   ASSERT_TRUE(held) << s.dump();
   EXPECT_EQ(s.value("reason", ""), "camera stalled") << s.dump();
   EXPECT_EQ(s.value("camera", ""), "stalled") << s.dump();
-  // Not before the timeout (the last frame came at most one frame period before t0) and
-  // within it plus the servo's poll (timeout / 4) and generous TCG scheduling slack.
-  EXPECT_GE(ms, kTimeoutMs - 50.0);
+  // Not much before the timeout (it runs from the last frame, which a starved guest
+  // may have delivered a while before t0) and within it plus the servo's poll
+  // (timeout / 4) and generous TCG scheduling slack.
+  EXPECT_GE(ms, kTimeoutMs - 500.0);
   EXPECT_LE(ms, kTimeoutMs + kTimeoutMs / 4.0 + 1000.0);
   std::printf("FIGURE seamd camera-stalled hold %.1f ms after vivid stopped delivering (capture.timeout_ms %d)\n",
               ms, kTimeoutMs);
