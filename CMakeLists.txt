@@ -52,4 +52,8 @@ if(SEAMTRACK_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/seamtrack)
+# seamd's configuration and unit: tools/seamd/CMakeLists.txt. The example
+# configurations and scenes, and the documentation (the unit links to it):
+install(FILES config/sim.yaml config/real-stripes.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/seamtrack)
+install(DIRECTORY config/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/seamtrack)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -16,6 +16,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "seamtrack/capture/pixel_format.hpp"
 #include "seamtrack/common/error.hpp"
@@ -56,47 +58,35 @@ ReplaySource::ReplaySource(const config::CaptureConfig& config) : config_(config
 
 ReplaySource::~ReplaySource() { stop(); }
 
+namespace {
+
+// One decoded image (PNG or video frame) into an 8-bit luma plane of w x h.
+void store_frame(const cv::Mat& decoded, const std::string& what, std::size_t w, std::size_t h, std::uint8_t* dst) {
+  if (std::size_t(decoded.cols) != w || std::size_t(decoded.rows) != h)
+    throw DeviceError("replay " + what + ": " + std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows) +
+                      ", the capture size is " + std::to_string(w) + "x" + std::to_string(h));
+  cv::Mat img;
+  if (decoded.channels() == 3) cv::cvtColor(decoded, img, cv::COLOR_BGR2GRAY);
+  else if (decoded.channels() == 4) cv::cvtColor(decoded, img, cv::COLOR_BGRA2GRAY);
+  else if (decoded.channels() == 1) img = decoded;
+  else throw DeviceError("replay " + what + ": " + std::to_string(decoded.channels()) + " channels");
+  if (img.depth() == CV_8U) {
+    to_luma8(PixelFormat::grey, img.data, img.step[0], img.cols, img.rows, dst, w);
+  } else if (img.depth() == CV_16U) {
+    // 16-bit images decode to native-endian words: reduce them like a Y16 camera.
+    static_assert(std::endian::native == std::endian::little, "Y16 reduction assumes a little-endian host");
+    to_luma8(PixelFormat::y16, img.data, img.step[0], img.cols, img.rows, dst, w);
+  } else {
+    throw DeviceError("replay " + what + ": unsupported bit depth (8 or 16 bits only)");
+  }
+}
+
+}  // namespace
+
 void ReplaySource::start() {
-  if (started_) throw DeviceError("replay " + config_.replay.dir + ": already started");
-  const std::string& dir = config_.replay.dir;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw DeviceError("replay " + dir + ": not a directory");
-  names_.clear();
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (e.is_regular_file() && ext == ".png") names_.push_back(e.path().filename().string());
-  }
-  if (ec) throw DeviceError("replay " + dir + ": " + ec.message());
-  if (names_.empty()) throw DeviceError("replay " + dir + ": no .png frames");
-  std::sort(names_.begin(), names_.end(), natural_less);
-
-  const std::size_t w = std::size_t(config_.width), h = std::size_t(config_.height);
-  const std::uint64_t total = std::uint64_t(names_.size()) * w * h;
-  if (total > config_.replay.max_bytes)
-    throw DeviceError("replay " + dir + ": " + std::to_string(names_.size()) + " frames need " +
-                      std::to_string(total) + " bytes, more than replay.max_bytes " +
-                      std::to_string(config_.replay.max_bytes));
-  pixels_.assign(total, 0);
-  for (std::size_t k = 0; k < names_.size(); ++k) {
-    const std::string path = (fs::path(dir) / names_[k]).string();
-    const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
-    if (img.empty()) throw DeviceError("replay " + path + ": cannot be read as an image");
-    if (std::size_t(img.cols) != w || std::size_t(img.rows) != h)
-      throw DeviceError("replay " + path + ": " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
-                        ", the capture size is " + std::to_string(w) + "x" + std::to_string(h));
-    std::uint8_t* dst = pixels_.data() + k * w * h;
-    if (img.depth() == CV_8U) {
-      to_luma8(PixelFormat::grey, img.data, img.step[0], img.cols, img.rows, dst, w);
-    } else if (img.depth() == CV_16U) {
-      // 16-bit PNGs decode to native-endian words: reduce them like a Y16 camera.
-      static_assert(std::endian::native == std::endian::little, "Y16 reduction assumes a little-endian host");
-      to_luma8(PixelFormat::y16, img.data, img.step[0], img.cols, img.rows, dst, w);
-    } else {
-      throw DeviceError("replay " + path + ": unsupported bit depth (8 or 16 bits only)");
-    }
-  }
-
+  if (started_) throw DeviceError("replay " + source_name() + ": already started");
+  if (config_.replay.video.empty()) decode_directory();
+  else decode_video();
   if (config_.fps > 0) {
     timer_fd_ = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
     if (timer_fd_ < 0) throw DeviceError(std::string("replay: timerfd_create: ") + std::strerror(errno));
@@ -119,6 +109,64 @@ void ReplaySource::start() {
   sequence_ = 0;
   permits_ = 0;
   started_ = true;
+}
+
+std::string ReplaySource::source_name() const {
+  return config_.replay.video.empty() ? config_.replay.dir : config_.replay.video;
+}
+
+void ReplaySource::check_budget(std::size_t frames) const {
+  const std::uint64_t total = std::uint64_t(frames) * std::uint64_t(config_.width) * std::uint64_t(config_.height);
+  if (total > config_.replay.max_bytes)
+    throw DeviceError("replay " + source_name() + ": " + std::to_string(frames) + " frames need " +
+                      std::to_string(total) + " bytes, more than replay.max_bytes " +
+                      std::to_string(config_.replay.max_bytes));
+}
+
+void ReplaySource::decode_directory() {
+  const std::string& dir = config_.replay.dir;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw DeviceError("replay " + dir + ": not a directory");
+  names_.clear();
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (e.is_regular_file() && ext == ".png") names_.push_back(e.path().filename().string());
+  }
+  if (ec) throw DeviceError("replay " + dir + ": " + ec.message());
+  if (names_.empty()) throw DeviceError("replay " + dir + ": no .png frames");
+  std::sort(names_.begin(), names_.end(), natural_less);
+  check_budget(names_.size());
+  const std::size_t w = std::size_t(config_.width), h = std::size_t(config_.height);
+  pixels_.assign(names_.size() * w * h, 0);
+  for (std::size_t k = 0; k < names_.size(); ++k) {
+    const std::string path = (fs::path(dir) / names_[k]).string();
+    const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
+    if (img.empty()) throw DeviceError("replay " + path + ": cannot be read as an image");
+    store_frame(img, path, w, h, pixels_.data() + k * w * h);
+  }
+}
+
+void ReplaySource::decode_video() {
+  const std::string& path = config_.replay.video;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw DeviceError("replay " + path + ": not a file");
+  cv::VideoCapture video(path, cv::CAP_ANY);
+  if (!video.isOpened()) throw DeviceError("replay " + path + ": no OpenCV video backend can open it");
+  const std::size_t w = std::size_t(config_.width), h = std::size_t(config_.height);
+  names_.clear();
+  pixels_.clear();
+  const std::string base = fs::path(path).filename().string();
+  cv::Mat frame;
+  while (video.read(frame) && !frame.empty()) {
+    const std::string name = base + "#" + std::to_string(names_.size());
+    check_budget(names_.size() + 1);
+    pixels_.resize((names_.size() + 1) * w * h);
+    store_frame(frame, path + " frame " + std::to_string(names_.size()), w, h, pixels_.data() + names_.size() * w * h);
+    names_.push_back(name);
+  }
+  if (names_.empty()) throw DeviceError("replay " + path + ": no frame could be decoded");
+  pixels_.shrink_to_fit();
 }
 
 void ReplaySource::stop() noexcept {

@@ -27,11 +27,18 @@ int int_in(const Node& n, int lo, int hi) {
 }
 
 ReplayConfig parse_replay(const Node& node) {
-  node.expect_map().allow_only({"dir", "loop", "max_bytes"});
+  node.expect_map().allow_only({"dir", "video", "loop", "max_bytes"});
   ReplayConfig r;
-  const Node dir = node.at("dir");
-  r.dir = dir.as<std::string>();
-  if (r.dir.empty()) dir.fail("must name a directory of PNG frames");
+  if (auto video = node.find("video")) {
+    // One recording: a video file instead of a directory.
+    if (auto dir = node.find("dir")) dir->fail("give replay.dir or replay.video, not both");
+    r.video = video->as<std::string>();
+    if (r.video.empty()) video->fail("must name a video file");
+  } else {
+    const Node dir = node.at("dir");
+    r.dir = dir.as<std::string>();
+    if (r.dir.empty()) dir.fail("must name a directory of PNG frames");
+  }
   r.loop = node.get<bool>("loop", r.loop);
   if (auto n = node.find("max_bytes")) {
     const long v = n->as<long>();
@@ -110,8 +117,8 @@ CaptureConfig parse_capture(const Node& node, int sensor_width, int sensor_heigh
   if (auto n = node.find("timeout_ms")) c.timeout_ms = int_in(*n, 1, 60'000);
   if (auto n = node.find("reopen_interval_ms")) c.reopen_interval_ms = int_in(*n, 1, 60'000);
   if (auto n = node.find("replay")) c.replay = parse_replay(*n);
-  if (c.source == SourceKind::replay && c.replay.dir.empty())
-    node.fail("source replay needs replay: {dir: ...}");
+  if (c.source == SourceKind::replay && c.replay.dir.empty() && c.replay.video.empty())
+    node.fail("source replay needs replay: {dir: ...} or replay: {video: ...}");
   return c;
 }
 

@@ -17,7 +17,21 @@ namespace {
 
 nlohmann::json hist_json(const LatencyHistogram& h) {
   const auto s = h.summary();
-  return {{"count", s.count}, {"p50_us", s.p50_ns / 1e3}, {"p99_us", s.p99_ns / 1e3}, {"max_us", s.max_ns / 1e3}};
+  return {{"count", s.count},
+          {"p50_us", s.p50_ns / 1e3},
+          {"p99_us", s.p99_ns / 1e3},
+          {"p999_us", h.quantile(0.999) / 1e3},
+          {"max_us", s.max_ns / 1e3}};
+}
+
+// Servo period jitter: how far the period strays from its median (a frame
+// period when the servo keeps up), from the servo_period histogram.
+nlohmann::json jitter_json(const LatencyHistogram& period, double fps) {
+  const auto s = period.summary();
+  return {{"nominal_period_us", fps > 0 ? 1e6 / fps : 0.0},
+          {"p50_to_p99_us", (s.p99_ns - s.p50_ns) / 1e3},
+          {"p50_to_p999_us", (period.quantile(0.999) - s.p50_ns) / 1e3},
+          {"p50_to_max_us", (s.max_ns - s.p50_ns) / 1e3}};
 }
 
 nlohmann::json thread_json(const ThreadReport& r) {
@@ -84,6 +98,7 @@ nlohmann::json Daemon::stats_json() const {
                    {"frame_to_command", hist_json(frame_to_command_hist_)},
                    {"servo_period", hist_json(servo_period_hist_)},
                    {"robot_round_trip", hist_json(robot_rtt_hist_)}}},
+      {"servo_jitter", jitter_json(servo_period_hist_, config_.capture.fps)},
       {"link", {{"state", robot::to_string(p.link.load(std::memory_order_relaxed))},
                 {"reason", robot::to_string(p.link_reason.load(std::memory_order_relaxed))},
                 {"sent", get(p.sent)}, {"retransmissions", get(p.retransmissions)}, {"timeouts", get(p.timeouts)},

@@ -44,7 +44,11 @@ __attribute__((noinline)) void prefault_stack(std::size_t bytes) {
   for (std::size_t i = 0; i < bytes; i += 4096) buf[i] = 0;
 }
 
+std::atomic<ThreadStartHook> g_start_hook{nullptr};
+
 }  // namespace
+
+void set_thread_start_hook(ThreadStartHook hook) noexcept { g_start_hook.store(hook); }
 
 const char* to_string(SchedPolicy p) noexcept {
   switch (p) {
@@ -111,6 +115,7 @@ void* RtThread::trampoline(void* self) {
   }
   t->ready_.store(true, std::memory_order_release);
   t->ready_.notify_one();
+  if (const ThreadStartHook hook = g_start_hook.load()) hook(t->report_);
   t->body_();
   return nullptr;
 }

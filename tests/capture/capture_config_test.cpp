@@ -63,6 +63,15 @@ TEST(CaptureConfig, FullSection) {
   EXPECT_EQ(k.replay.dir, "/data/run1");
   EXPECT_TRUE(k.replay.loop);
   EXPECT_EQ(k.replay.max_bytes, 1000000u);
+  EXPECT_TRUE(k.replay.video.empty());
+}
+
+TEST(CaptureConfig, ReplayOfAVideo) {
+  const config::Config c = config::parse_config(
+      std::string(kSensor) + "capture: {source: replay, replay: {video: /data/run1.avi, loop: true}}\n", "c.yaml");
+  EXPECT_EQ(c.capture.replay.video, "/data/run1.avi");
+  EXPECT_TRUE(c.capture.replay.dir.empty());
+  EXPECT_TRUE(c.capture.replay.loop);
 }
 
 TEST(CaptureConfig, ErrorsArePositioned) {
@@ -83,6 +92,8 @@ TEST(CaptureConfig, ErrorsArePositioned) {
       {"capture:\n  timeout_ms: 0\n", 7, "capture.timeout_ms", ""},
       {"capture:\n  replay: {loop: true}\n", 7, "capture.replay.dir", "missing"},
       {"capture:\n  source: replay\n", 7, "capture", "replay: {dir"},
+      {"capture:\n  replay: {dir: /a, video: /b.avi}\n", 7, "capture.replay.dir", "not both"},
+      {"capture:\n  replay: {video: ''}\n", 7, "capture.replay.video", "must name a video file"},
   };
   for (const Case& c : cases) {
     const ConfigError e = error_of(c.yaml);

@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "seamtrack/capture/make_source.hpp"
 #include "seamtrack/capture/replay_source.hpp"
@@ -213,6 +215,98 @@ TEST_F(Replay, MemoryLimitIsEnforced) {
   capture::ReplaySource src(cfg_);
   const std::string e = start_error(src);
   EXPECT_NE(e.find("more than replay.max_bytes"), std::string::npos) << e;
+}
+
+// Video replay: an MJPEG AVI written with OpenCV's built-in encoder (no codec
+// library needed). JPEG is lossy, so each frame is flat grey at its own level
+// (plus a bright block that moves), compared within a few grey levels.
+class ReplayVideo : public testing::Test {
+protected:
+  static constexpr int kVW = 64, kVH = 48;
+  static int level(int id) { return 30 + 35 * id; }
+  static cv::Mat frame(int id, int w = kVW, int h = kVH) {
+    cv::Mat m(h, w, CV_8UC1, cv::Scalar(level(id)));
+    m(cv::Rect((id * 8) % (w - 8), 8, 8, 8)).setTo(255);
+    cv::Mat bgr;
+    cv::cvtColor(m, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  }
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) / ("replay-video-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    cfg_ = config::default_capture(kVW, kVH);
+    cfg_.source = config::SourceKind::replay;
+    cfg_.replay.video = (dir_ / "run.avi").string();
+    cfg_.fps = 0;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void write_video(int frames, int w = kVW, int h = kVH) {
+    cv::VideoWriter vw(cfg_.replay.video, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25,
+                       cv::Size(w, h), true);
+    ASSERT_TRUE(vw.isOpened());
+    vw.set(cv::VIDEOWRITER_PROP_QUALITY, 100);
+    for (int id = 0; id < frames; ++id) vw.write(frame(id, w, h));
+  }
+  fs::path dir_;
+  config::CaptureConfig cfg_;
+};
+
+TEST_F(ReplayVideo, DeliversEveryFrameInOrder) {
+  write_video(6);
+  auto src = capture::make_frame_source(cfg_);
+  ASSERT_NO_THROW(src->start());
+  EXPECT_EQ(dynamic_cast<capture::ReplaySource&>(*src).frame_count(), 6u);
+  for (int id = 0; id < 6; ++id) {
+    capture::FrameView v;
+    ASSERT_EQ(src->next(v, milliseconds(100)), CaptureStatus::ok) << id;
+    EXPECT_EQ(v.sequence, std::uint32_t(id));
+    EXPECT_EQ(v.width, kVW);
+    EXPECT_EQ(v.height, kVH);
+    EXPECT_EQ(dynamic_cast<capture::ReplaySource&>(*src).frame_name(v.index), "run.avi#" + std::to_string(id));
+    // Away from the block: the frame's level; on it: white.
+    int worst = 0;
+    for (int y = 24; y < kVH; ++y)
+      for (int x = 0; x < kVW; ++x) worst = std::max(worst, std::abs(int(v.data[y * v.stride + x]) - level(id)));
+    EXPECT_LE(worst, 4) << "frame " << id;
+    const int bx = (id * 8) % (kVW - 8) + 4;
+    EXPECT_GE(v.data[12 * v.stride + bx], 245) << "frame " << id;
+    EXPECT_TRUE(src->requeue(v.index));
+  }
+  capture::FrameView v;
+  EXPECT_EQ(src->next(v, milliseconds(10)), CaptureStatus::end_of_stream);
+}
+
+TEST_F(ReplayVideo, WrongSizeNamesTheFrame) {
+  write_video(2, 32, 24);
+  capture::ReplaySource src(cfg_);
+  const std::string e = start_error(src);
+  EXPECT_NE(e.find("run.avi frame 0: 32x24, the capture size is 64x48"), std::string::npos) << e;
+}
+
+TEST_F(ReplayVideo, MissingOrUndecodableFileIsRefused) {
+  {
+    capture::ReplaySource src(cfg_);
+    const std::string e = start_error(src);
+    EXPECT_NE(e.find("run.avi: not a file"), std::string::npos) << e;
+  }
+  std::FILE* f = std::fopen(cfg_.replay.video.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs("not a video at all", f);
+  std::fclose(f);
+  capture::ReplaySource src(cfg_);
+  const std::string e = start_error(src);
+  const bool named = e.find("run.avi: no OpenCV video backend can open it") != std::string::npos ||
+                     e.find("run.avi: no frame could be decoded") != std::string::npos;
+  EXPECT_TRUE(named) << e;
+}
+
+TEST_F(ReplayVideo, MemoryLimitIsEnforced) {
+  write_video(4);
+  cfg_.replay.max_bytes = kVW * kVH * 3 - 1;
+  capture::ReplaySource src(cfg_);
+  const std::string e = start_error(src);
+  EXPECT_NE(e.find("3 frames need 9216 bytes, more than replay.max_bytes"), std::string::npos) << e;
 }
 
 TEST(MakeSource, SimulatorIsNotFaked) {

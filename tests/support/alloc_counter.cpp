@@ -7,12 +7,16 @@
 namespace {
 std::atomic<bool> g_all_armed{false};
 std::atomic<std::size_t> g_all_count{0};
+std::atomic<bool> g_tagged_armed{false};
+std::atomic<std::size_t> g_tagged_count{0};
+thread_local bool t_tagged = false;
 thread_local bool t_armed = false;
 thread_local std::size_t t_count = 0;
 
 void note() noexcept {
   if (g_all_armed.load(std::memory_order_relaxed)) g_all_count.fetch_add(1, std::memory_order_relaxed);
   if (t_armed) ++t_count;
+  if (t_tagged && g_tagged_armed.load(std::memory_order_relaxed)) g_tagged_count.fetch_add(1, std::memory_order_relaxed);
 }
 
 void* try_allocate(std::size_t n, std::size_t align) noexcept {
@@ -29,10 +33,14 @@ void* allocate(std::size_t n, std::size_t align) {
 }  // namespace
 
 namespace seamtrack::test {
+void AllocationScope::tag_this_thread() noexcept { t_tagged = true; }
 AllocationScope::AllocationScope(Threads which) noexcept : which_(which) {
   if (which_ == Threads::all) {
     g_all_count = 0;
     g_all_armed = true;
+  } else if (which_ == Threads::tagged) {
+    g_tagged_count = 0;
+    g_tagged_armed = true;
   } else {
     t_count = 0;
     t_armed = true;
@@ -40,10 +48,13 @@ AllocationScope::AllocationScope(Threads which) noexcept : which_(which) {
 }
 AllocationScope::~AllocationScope() {
   if (which_ == Threads::all) g_all_armed = false;
+  else if (which_ == Threads::tagged) g_tagged_armed = false;
   else t_armed = false;
 }
 std::size_t AllocationScope::count() const noexcept {
-  return which_ == Threads::all ? g_all_count.load() : t_count;
+  if (which_ == Threads::all) return g_all_count.load();
+  if (which_ == Threads::tagged) return g_tagged_count.load();
+  return t_count;
 }
 }  // namespace seamtrack::test
 

@@ -10,7 +10,10 @@ namespace seamtrack::test {
 
 class AllocationScope {
 public:
-  enum class Threads { all, this_one };
+  // all: every thread; this_one: the thread that opened the scope; tagged: the
+  // threads that called tag_this_thread() (e.g. a daemon's real-time threads).
+  enum class Threads { all, this_one, tagged };
+  static void tag_this_thread() noexcept;
   explicit AllocationScope(Threads which = Threads::all) noexcept;
   ~AllocationScope();
   AllocationScope(const AllocationScope&) = delete;

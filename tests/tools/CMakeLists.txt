@@ -4,3 +4,9 @@ if(TARGET seamd AND TARGET up6-sim AND TARGET seamctl AND TARGET seam-render)
            ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(seamd.EndToEnd PROPERTIES LABELS "runtime,tsan" TIMEOUT 120)
 endif()
+# Installs into a DESTDIR: needs every installed target built (the whole build).
+if(TARGET seamd AND TARGET seamctl AND TARGET seam-render AND TARGET seam-extract AND TARGET seam-calib
+   AND TARGET up6-sim)
+  add_test(NAME install.FhsTree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(install.FhsTree PROPERTIES LABELS "runtime" TIMEOUT 120)
+endif()

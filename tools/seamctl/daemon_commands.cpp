@@ -40,11 +40,15 @@ void print_human(const std::string& cmd, const nlohmann::json& r) {
     std::printf("capture: dropped %llu, ring skipped %llu\n",
                 static_cast<unsigned long long>(r["capture"]["dropped"].get<std::uint64_t>()),
                 static_cast<unsigned long long>(r["ring"]["skipped"].get<std::uint64_t>()));
-    std::printf("%-18s %8s %10s %10s %10s\n", "latency", "count", "p50 us", "p99 us", "max us");
+    std::printf("%-18s %8s %10s %10s %10s %10s\n", "latency", "count", "p50 us", "p99 us", "p99.9 us", "max us");
     for (const auto& [name, h] : r["latency"].items())
-      std::printf("%-18s %8llu %10.1f %10.1f %10.1f\n", name.c_str(),
+      std::printf("%-18s %8llu %10.1f %10.1f %10.1f %10.1f\n", name.c_str(),
                   static_cast<unsigned long long>(h["count"].get<std::uint64_t>()), h["p50_us"].get<double>(),
-                  h["p99_us"].get<double>(), h["max_us"].get<double>());
+                  h["p99_us"].get<double>(), h.value("p999_us", 0.0), h["max_us"].get<double>());
+    if (r.contains("servo_jitter"))
+      std::printf("servo period jitter: p50 to p99 %.1f us, to max %.1f us (frame period %.1f us)\n",
+                  r["servo_jitter"]["p50_to_p99_us"].get<double>(), r["servo_jitter"]["p50_to_max_us"].get<double>(),
+                  r["servo_jitter"]["nominal_period_us"].get<double>());
     const auto& l = r["link"];
     std::printf("link: %s (%s), moves ok %llu failed %llu, retransmissions %llu, timeouts %llu\n",
                 l["state"].get<std::string>().c_str(), l["reason"].get<std::string>().c_str(),

@@ -1,3 +1,9 @@
 seamtrack_tool(seamd SOURCES main.cpp DEPS seamtrack_runtime CLI11::CLI11 PkgConfig::SYSTEMD)
 set_property(SOURCE main.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-null-dereference>)
-install(FILES ${PROJECT_SOURCE_DIR}/systemd/seamd.service DESTINATION lib/systemd/system)
+# The unit and the default configuration: paths decided at install time.
+install(CODE "
+  set(SEAMTRACK_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")
+  set(SEAMTRACK_BUILD_DIR \"${PROJECT_BINARY_DIR}\")
+  set(SEAMTRACK_BINDIR \"${CMAKE_INSTALL_BINDIR}\")
+  set(SEAMTRACK_DOCDIR \"${CMAKE_INSTALL_DOCDIR}\")
+  include(\"${PROJECT_SOURCE_DIR}/tools/cmake/InstallSeamd.cmake\")")

@@ -1,5 +1,6 @@
-// A directory of recorded PNG frames as a FrameSource, behaving like a camera:
-// frames in natural name order (frame2 before frame10), paced at the configured
+// Recorded frames as a FrameSource, behaving like a camera: a directory of PNG
+// frames in natural name order (frame2 before frame10), or a video file
+// (replay.video, decoded by OpenCV videoio) in its frame order; paced at the configured
 // rate through a timerfd (the pollable fd), handed out in at most `buffers`
 // slots that must be requeued, sequence from 0, CLOCK_MONOTONIC timestamps at
 // delivery. Every frame is decoded and reduced to 8-bit luma at start(), so the
@@ -21,7 +22,7 @@ public:
   explicit ReplaySource(const config::CaptureConfig& config);
   ~ReplaySource() override;
 
-  void start() override;  // throws DeviceError (no frames, unreadable file, wrong size, too big)
+  void start() override;  // throws DeviceError (no frames, unreadable file or video, wrong size, too big)
   void stop() noexcept override;
   int fd() const noexcept override { return timer_fd_; }
   CaptureStatus wait(std::chrono::milliseconds timeout) noexcept override;
@@ -33,10 +34,15 @@ public:
   CaptureStats stats() const noexcept override { return stats_; }
 
   std::size_t frame_count() const noexcept { return names_.size(); }
-  // File name of the frame a slot currently holds (for logs and tests).
+  // File name of the frame a slot currently holds, "VIDEO#k" for a video's
+  // frame k (for logs and tests).
   const std::string& frame_name(std::uint32_t index) const noexcept;
 
 private:
+  void decode_directory();
+  void decode_video();
+  void check_budget(std::size_t frames) const;  // throws past replay.max_bytes
+  std::string source_name() const;
   bool exhausted() const noexcept;
   int free_slot() const noexcept;
 

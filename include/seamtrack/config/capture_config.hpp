@@ -26,6 +26,7 @@ std::string_view to_string(SourceKind k) noexcept;
 
 struct ReplayConfig {
   std::string dir;                     // PNG frames, played in natural name order
+  std::string video;                   // or a video file (OpenCV videoio), in its frame order
   bool loop = false;                   // start again at the end instead of end_of_stream
   std::uint64_t max_bytes = 1ull << 30;  // all frames are decoded at start; refuse more than this
 };

@@ -75,6 +75,11 @@ private:
   static void* trampoline(void* self);
 };
 
+// Runs on every RtThread, in the thread, just before its body (tests use it to
+// mark the real-time threads for allocation counting). Set before start().
+using ThreadStartHook = void (*)(const ThreadReport& report) noexcept;
+void set_thread_start_hook(ThreadStartHook hook) noexcept;
+
 // Hint printed when the kernel refuses real-time scheduling.
 inline constexpr const char* kRealtimeHint =
     "see docs/realtime-setup.md (LimitRTPRIO / CAP_SYS_NICE, LimitMEMLOCK / CAP_IPC_LOCK)";

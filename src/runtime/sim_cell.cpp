@@ -1,0 +1,93 @@
+#include "seamtrack/runtime/sim_cell.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "seamtrack/common/error.hpp"
+#include "seamtrack/config/config.hpp"
+#include "seamtrack/robot/sim.hpp"
+#include "seamtrack/sim/renderer.hpp"
+
+namespace seamtrack::runtime {
+
+namespace fs = std::filesystem;
+
+SimCell::SimCell(SimCellOptions options) : options_(std::move(options)) {
+  std::string tmpl = (fs::temp_directory_path() / "seam-cell.XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw Error("sim cell: cannot create a temporary directory");
+  dir_ = tmpl;
+  const fs::path frames = fs::path(dir_) / "frames";
+  fs::create_directory(frames);
+
+  sim::Renderer renderer(sim::parse_scene(options_.scene_yaml, "sim cell scene"));
+  width_ = renderer.width();
+  height_ = renderer.height();
+  sim::GroundTruth gt = renderer.make_ground_truth();
+  cv::Mat img(height_, width_, CV_8UC1);
+  for (int k = 0; k < options_.frames; ++k) {
+    renderer.render_frame(std::uint64_t(k), {img.data, img.cols, img.rows, std::ptrdiff_t(img.step)}, gt);
+    const fs::path file = frames / ("frame" + std::to_string(k) + ".png");
+    if (!cv::imwrite(file.string(), img)) throw Error("sim cell: cannot write " + file.string());
+  }
+
+  robot_ = std::make_unique<robot::sim::Simulator>(robot::sim::SimOptions{});
+  port_ = robot_->listen_udp({"127.0.0.1", 0}).port;
+  robot_->start();
+
+  const std::string yaml =
+      "capture: {source: replay, fps: " + std::to_string(options_.fps) +
+      ", timeout_ms: 500, buffers: 8, replay: {dir: '" + frames.string() + "', loop: true}}\n" +
+      "robot: {transport: udp, udp: {address: '127.0.0.1:" + std::to_string(port_) + "'}}\n" +
+      "status: {socket: '" + (fs::path(dir_) / "seamd.sock").string() + "'}\n" + options_.extra_yaml;
+  config::Config cfg = config::parse_config(yaml, "sim cell config");
+  if (cfg.sensor.width != width_ || cfg.sensor.height != height_)
+    throw Error("sim cell: the scene's sensor is not the daemon's");
+  daemon_ = std::make_unique<Daemon>(std::move(cfg), DaemonOptions{});
+  daemon_->start();
+}
+
+SimCell::~SimCell() {
+  if (daemon_) daemon_->shutdown();
+  if (robot_) robot_->stop();
+  std::error_code ec;
+  if (!dir_.empty()) fs::remove_all(dir_, ec);
+}
+
+nlohmann::json SimCell::request(const std::string& cmd) {
+  Peer operator_peer;
+  operator_peer.may_control = true;
+  return daemon_->handle({{"cmd", cmd}}, operator_peer);
+}
+
+bool SimCell::wait_for(const char* what, std::chrono::milliseconds timeout, bool (*done)(const nlohmann::json&)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (done(status())) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  error_ = std::string("sim cell: not ") + what + " within " + std::to_string(timeout.count()) +
+           " ms; status " + status().dump();
+  return false;
+}
+
+bool SimCell::track(std::chrono::milliseconds timeout) {
+  request("teach");
+  if (!wait_for("taught", timeout, [](const nlohmann::json& s) { return s["taught"].get<bool>(); })) return false;
+  request("start");
+  return wait_for("tracking", timeout, [](const nlohmann::json& s) { return s["state"] == "tracking"; });
+}
+
+std::string SimCell::describe() const {
+  std::string threads;
+  for (const auto& t : daemon_->handle({{"cmd", "stats"}}, Peer{})["threads"])
+    threads += (threads.empty() ? "" : "/") + t["policy"].get<std::string>();
+  return "replay " + std::to_string(width_) + "x" + std::to_string(height_) + " at " +
+         std::to_string(int(options_.fps)) + " fps, up6-sim udp, threads " + threads;
+}
+
+}  // namespace seamtrack::runtime
