@@ -1,6 +1,7 @@
 #include "seamtrack/capture/make_source.hpp"
 
 #include "seamtrack/capture/replay_source.hpp"
+#include "seamtrack/capture/sim_source.hpp"
 #include "seamtrack/capture/v4l2_source.hpp"
 #include "seamtrack/common/error.hpp"
 
@@ -10,9 +11,7 @@ std::unique_ptr<FrameSource> make_frame_source(const config::CaptureConfig& conf
   switch (config.source) {
     case config::SourceKind::v4l2: return std::make_unique<V4l2Source>(config);
     case config::SourceKind::replay: return std::make_unique<ReplaySource>(config);
-    case config::SourceKind::sim:
-      // The simulator stage has not landed on this branch; say so instead of faking frames.
-      throw DeviceError("capture.source sim: the simulator frame source is not built yet");
+    case config::SourceKind::sim: return std::make_unique<SimSource>(config);
   }
   throw DeviceError("capture.source: unknown source");
 }

@@ -3,16 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
-#include <cerrno>
-#include <cmath>
-#include <cstring>
-#include <ctime>
 #include <filesystem>
 
-#include <linux/videodev2.h>
-#include <poll.h>
-#include <sys/timerfd.h>
-#include <unistd.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -52,12 +44,12 @@ bool natural_less(const std::string& a, const std::string& b) noexcept {
   return a.size() - i < b.size() - j;
 }
 
-ReplaySource::ReplaySource(const config::CaptureConfig& config) : config_(config) {}
+ReplaySource::ReplaySource(const config::CaptureConfig& config) : PacedSource(config, "replay " + config.replay.dir) {}
 
 ReplaySource::~ReplaySource() { stop(); }
 
 void ReplaySource::start() {
-  if (started_) throw DeviceError("replay " + config_.replay.dir + ": already started");
+  if (started()) throw DeviceError("replay " + config_.replay.dir + ": already started");
   const std::string& dir = config_.replay.dir;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw DeviceError("replay " + dir + ": not a directory");
@@ -70,7 +62,6 @@ void ReplaySource::start() {
   if (ec) throw DeviceError("replay " + dir + ": " + ec.message());
   if (names_.empty()) throw DeviceError("replay " + dir + ": no .png frames");
   std::sort(names_.begin(), names_.end(), natural_less);
-
   const std::size_t w = std::size_t(config_.width), h = std::size_t(config_.height);
   const std::uint64_t total = std::uint64_t(names_.size()) * w * h;
   if (total > config_.replay.max_bytes)
@@ -97,118 +88,25 @@ void ReplaySource::start() {
     }
   }
 
-  if (config_.fps > 0) {
-    timer_fd_ = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-    if (timer_fd_ < 0) throw DeviceError(std::string("replay: timerfd_create: ") + std::strerror(errno));
-    const auto period_ns = static_cast<long>(std::llround(1e9 / config_.fps));
-    itimerspec it{};
-    it.it_interval.tv_sec = period_ns / 1'000'000'000;
-    it.it_interval.tv_nsec = period_ns % 1'000'000'000;
-    it.it_value = it.it_interval;
-    if (::timerfd_settime(timer_fd_, 0, &it, nullptr) != 0) {
-      const int e = errno;
-      stop();
-      throw DeviceError(std::string("replay: timerfd_settime: ") + std::strerror(e));
-    }
-  }
-  const int slots = std::clamp(config_.buffers, config::kMinCaptureBuffers, config::kMaxCaptureBuffers);
-  format_ = StreamFormat{PixelFormat::grey, config_.width, config_.height, config_.width, config_.width,
-                         config_.fps, slots};
-  slot_out_.fill(false);
   next_frame_ = 0;
-  sequence_ = 0;
-  permits_ = 0;
-  started_ = true;
-}
-
-void ReplaySource::stop() noexcept {
-  if (timer_fd_ >= 0) ::close(timer_fd_);
-  timer_fd_ = -1;
-  started_ = false;
+  start_pacing();
 }
 
 bool ReplaySource::exhausted() const noexcept { return !config_.replay.loop && next_frame_ >= names_.size(); }
 
-int ReplaySource::free_slot() const noexcept {
-  for (int i = 0; i < format_.buffers; ++i)
-    if (!slot_out_[std::size_t(i)]) return i;
-  return -1;
-}
-
-CaptureStatus ReplaySource::wait(std::chrono::milliseconds timeout) noexcept {
-  if (!started_) return CaptureStatus::error;
-  if (exhausted()) return CaptureStatus::end_of_stream;
-  // Like a camera with every buffer held by the application: nothing can arrive.
-  const bool can_deliver = free_slot() >= 0;
-  if (timer_fd_ < 0 || (can_deliver && permits_ > 0)) {
-    if (can_deliver) return CaptureStatus::ok;
-    timespec ts{static_cast<time_t>(timeout.count() / 1000), static_cast<long>(timeout.count() % 1000) * 1'000'000};
-    while (::nanosleep(&ts, &ts) != 0 && errno == EINTR) {
-    }
-    return CaptureStatus::timeout;
-  }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    pollfd p{timer_fd_, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
-    if (r < 0 && errno == EINTR) continue;
-    if (r < 0) return CaptureStatus::error;
-    if (r == 0) return CaptureStatus::timeout;
-    std::uint64_t ticks = 0;
-    if (::read(timer_fd_, &ticks, sizeof ticks) == sizeof ticks) permits_ += ticks;
-    if (can_deliver) return CaptureStatus::ok;
-    if (std::chrono::steady_clock::now() >= deadline) return CaptureStatus::timeout;
-  }
-}
-
-CaptureStatus ReplaySource::dequeue(FrameView& out) noexcept {
-  if (!started_) return CaptureStatus::error;
-  if (exhausted()) return CaptureStatus::end_of_stream;
-  if (timer_fd_ >= 0) {
-    std::uint64_t ticks = 0;
-    if (::read(timer_fd_, &ticks, sizeof ticks) == sizeof ticks) permits_ += ticks;
-    if (permits_ == 0) return CaptureStatus::again;
-  }
-  const int slot = free_slot();
-  if (slot < 0) return CaptureStatus::again;
-  if (timer_fd_ >= 0) --permits_;
-  // A consumer that fell behind gets the next frame, not a burst: replay never drops.
-  permits_ = std::min<std::uint64_t>(permits_, 1);
+bool ReplaySource::fill(std::uint32_t slot, std::uint32_t) noexcept {
   if (next_frame_ >= names_.size()) next_frame_ = 0;  // loop
-  const std::size_t frame = next_frame_++;
-  const std::size_t plane = std::size_t(format_.width) * std::size_t(format_.height);
-  slot_frame_[std::size_t(slot)] = frame;
-  slot_out_[std::size_t(slot)] = true;
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  out.index = std::uint32_t(slot);
-  out.data = pixels(std::uint32_t(slot));
-  out.width = format_.width;
-  out.height = format_.height;
-  out.stride = format_.width;
-  out.bytesused = std::uint32_t(plane);
-  out.sequence = sequence_++;
-  out.timestamp_ns = std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-  out.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-  ++stats_.frames;
-  return CaptureStatus::ok;
-}
-
-bool ReplaySource::requeue(std::uint32_t index) noexcept {
-  if (!started_ || index >= std::uint32_t(format_.buffers) || !slot_out_[index]) return false;
-  slot_out_[index] = false;
+  slot_frame_[slot] = next_frame_++;
   return true;
 }
 
-const std::uint8_t* ReplaySource::pixels(std::uint32_t index) const noexcept {
-  if (!started_ || index >= std::uint32_t(format_.buffers) || !slot_out_[index]) return nullptr;
-  return pixels_.data() + slot_frame_[index] * std::size_t(format_.width) * std::size_t(format_.height);
+const std::uint8_t* ReplaySource::slot_pixels(std::uint32_t slot) const noexcept {
+  return pixels_.data() + slot_frame_[slot] * std::size_t(format_.width) * std::size_t(format_.height);
 }
 
 const std::string& ReplaySource::frame_name(std::uint32_t index) const noexcept {
   static const std::string none;
-  if (index >= std::uint32_t(format_.buffers) || !slot_out_[index]) return none;
+  if (!slot_out(index)) return none;
   return names_[slot_frame_[index]];
 }
 

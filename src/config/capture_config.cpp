@@ -1,6 +1,7 @@
 #include "seamtrack/config/capture_config.hpp"
 
 #include <array>
+#include <filesystem>
 #include <utility>
 
 namespace seamtrack::config {
@@ -41,6 +42,27 @@ ReplayConfig parse_replay(const Node& node) {
   return r;
 }
 
+SimCaptureConfig parse_sim(const Node& node) {
+  node.expect_map().allow_only({"scene", "pose"});
+  SimCaptureConfig s;
+  const Node scene = node.at("scene");
+  s.scene = scene.as<std::string>();
+  if (s.scene.empty()) scene.fail("must name a scene file (config/scenes/*.yaml)");
+  // Relative to the file that names it, so a config works from any directory.
+  namespace fs = std::filesystem;
+  const fs::path base = fs::path(node.file()).parent_path();
+  if (fs::path(s.scene).is_relative() && !base.empty()) s.scene = (base / s.scene).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(s.scene, ec)) scene.fail("no such scene file (" + s.scene + ")");
+  if (auto n = node.find("pose")) {
+    const auto v = n->as<std::string>();
+    if (v == "robot") s.pose = SimPose::robot;
+    else if (v == "scene") s.pose = SimPose::scene;
+    else n->fail("expected robot (closed loop) or scene (the scene's own motion)");
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string_view to_string(PixelFormat f) noexcept {
@@ -71,7 +93,7 @@ CaptureConfig default_capture(int sensor_width, int sensor_height) {
 CaptureConfig parse_capture(const Node& node, int sensor_width, int sensor_height) {
   node.expect_map().allow_only({"source", "device", "input", "width", "height", "fps",
                                 "pixel_format", "buffers", "exposure_us", "gain", "timeout_ms",
-                                "reopen_interval_ms", "replay"});
+                                "reopen_interval_ms", "replay", "sim"});
   CaptureConfig c = default_capture(sensor_width, sensor_height);
   if (auto n = node.find("source")) {
     const auto name = n->as<std::string>();
@@ -110,8 +132,16 @@ CaptureConfig parse_capture(const Node& node, int sensor_width, int sensor_heigh
   if (auto n = node.find("timeout_ms")) c.timeout_ms = int_in(*n, 1, 60'000);
   if (auto n = node.find("reopen_interval_ms")) c.reopen_interval_ms = int_in(*n, 1, 60'000);
   if (auto n = node.find("replay")) c.replay = parse_replay(*n);
+  if (auto n = node.find("sim")) c.sim = parse_sim(*n);
   if (c.source == SourceKind::replay && c.replay.dir.empty())
     node.fail("source replay needs replay: {dir: ...}");
+  if (c.source == SourceKind::sim) {
+    if (c.sim.scene.empty()) node.at("source").fail("source sim needs sim: {scene: FILE}");
+    // The simulator is paced by its timer: without one it would render flat out.
+    if (c.fps <= 0) {
+      if (auto n = node.find("fps")) n->fail("source sim needs a frame rate > 0");
+    }
+  }
   return c;
 }
 

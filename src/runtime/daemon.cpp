@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "seamtrack/capture/make_source.hpp"
+#include "seamtrack/capture/sim_source.hpp"
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/geometry/pose.hpp"
 #include "seamtrack/robot/factory.hpp"
@@ -38,6 +39,8 @@ void Daemon::start() {
   auto logger = log::get("seamd");
   // Everything that allocates happens here, before any real-time thread runs.
   source_ = capture::make_frame_source(config_.capture);
+  // Closed loop: the simulator renders from the pose the robot-I/O thread reads.
+  if (auto* sim = dynamic_cast<capture::SimSource*>(source_.get())) sim->attach_pose(&pose_cell_);
   pipeline_ = std::make_unique<vision::Pipeline>(config_.vision, config_.sensor);
   result_ = pipeline_->make_result();
 
@@ -432,6 +435,7 @@ void Daemon::robot_loop() noexcept {
           snap.have_pose = true;
           snap.w_T_e = pose_of(res.position);
           snap.pose_ns = mono_ns();
+          pose_cell_.publish(snap.w_T_e, snap.pose_ns);
         }
       } else if (res.kind == robot::Request::Kind::move) {
         robot_rtt_hist_.record(std::chrono::duration_cast<std::chrono::nanoseconds>(res.completed - res.submitted).count());

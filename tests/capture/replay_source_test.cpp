@@ -214,9 +214,3 @@ TEST_F(Replay, MemoryLimitIsEnforced) {
   const std::string e = start_error(src);
   EXPECT_NE(e.find("more than replay.max_bytes"), std::string::npos) << e;
 }
-
-TEST(MakeSource, SimulatorIsNotFaked) {
-  config::CaptureConfig c = config::default_capture(32, 24);
-  c.source = config::SourceKind::sim;
-  EXPECT_THROW(capture::make_frame_source(c), DeviceError);
-}

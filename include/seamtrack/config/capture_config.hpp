@@ -30,6 +30,17 @@ struct ReplayConfig {
   std::uint64_t max_bytes = 1ull << 30;  // all frames are decoded at start; refuse more than this
 };
 
+// Where the simulator source takes the pose it renders from.
+enum class SimPose : std::uint8_t {
+  robot,  // the robot's pose as the robot-I/O thread last read it (closed loop)
+  scene,  // the scene's own motion (open loop, like seam-render)
+};
+
+struct SimCaptureConfig {
+  std::string scene;                 // scene YAML (docs/simulator.md), resolved against the config's directory
+  SimPose pose = SimPose::robot;
+};
+
 struct CaptureConfig {
   SourceKind source = SourceKind::v4l2;
   std::string device = "/dev/video0";
@@ -44,6 +55,7 @@ struct CaptureConfig {
   int timeout_ms = 200;            // no frame for this long: camera stalled
   int reopen_interval_ms = 500;    // between recovery attempts after the device went away
   ReplayConfig replay{};
+  SimCaptureConfig sim{};
 };
 
 inline constexpr int kMinCaptureBuffers = 4;

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "seamtrack/capture/frame_source.hpp"
+#include "seamtrack/capture/pose_cell.hpp"
 #include "seamtrack/config/config.hpp"
 #include "seamtrack/control/hybrid_servo.hpp"
 #include "seamtrack/control/safety.hpp"
@@ -126,6 +127,7 @@ private:
 
   Mailbox<RobotCommand> command_box_;
   Mailbox<RobotSnapshot> robot_box_;
+  capture::PoseCell pose_cell_;  // robot I/O → capture (the simulator's closed loop)
   Mailbox<LiveSettings> live_box_;
   SpscQueue<OperatorCommand> operator_queue_{16};
 

@@ -1,0 +1,60 @@
+#include "seamtrack/capture/sim_source.hpp"
+
+#include <algorithm>
+
+#include "seamtrack/common/error.hpp"
+#include "seamtrack/sim/scene.hpp"
+
+namespace seamtrack::capture {
+
+SimSource::SimSource(const config::CaptureConfig& config) : PacedSource(config, "sim " + config.sim.scene) {
+  renderer_ = std::make_unique<sim::Renderer>(sim::load_scene(config_.sim.scene));
+  if (renderer_->width() != config_.width || renderer_->height() != config_.height)
+    throw DeviceError(name_ + ": the scene's sensor renders " + std::to_string(renderer_->width()) + "x" +
+                      std::to_string(renderer_->height()) + ", the capture size is " + std::to_string(config_.width) +
+                      "x" + std::to_string(config_.height));
+}
+
+SimSource::~SimSource() { stop(); }
+
+void SimSource::start() {
+  if (started()) throw DeviceError(name_ + ": already started");
+  const int slots = std::clamp(config_.buffers, config::kMinCaptureBuffers, config::kMaxCaptureBuffers);
+  planes_.assign(std::size_t(slots) * std::size_t(config_.width) * std::size_t(config_.height), 0);
+  truth_.clear();
+  for (int i = 0; i < slots; ++i) truth_.push_back(renderer_->make_ground_truth());
+  status_.fill(sim::RenderStatus::ok);
+  render_failures_ = 0;
+  start_pacing();
+}
+
+bool SimSource::fill(std::uint32_t slot, std::uint32_t sequence) noexcept {
+  const sim::ImageView view{planes_.data() + std::size_t(slot) * std::size_t(config_.width) * std::size_t(config_.height),
+                            config_.width, config_.height, config_.width};
+  sim::RenderStatus st;
+  if (config_.sim.pose == config::SimPose::scene) {
+    st = renderer_->render_frame(sequence, view, truth_[slot]);
+  } else {
+    geometry::Pose w_T_e;
+    if (!pose_ || !pose_->read(w_T_e)) return false;  // no robot pose yet: no frame
+    st = renderer_->render(w_T_e, sequence, view, truth_[slot]);
+  }
+  status_[slot] = st;
+  // A pose that sees no seam still makes a frame (no stripe): the vision stage decides.
+  if (st != sim::RenderStatus::ok) ++render_failures_;
+  return st != sim::RenderStatus::bad_pose && st != sim::RenderStatus::bad_image;
+}
+
+const std::uint8_t* SimSource::slot_pixels(std::uint32_t slot) const noexcept {
+  return planes_.data() + std::size_t(slot) * std::size_t(config_.width) * std::size_t(config_.height);
+}
+
+const sim::GroundTruth* SimSource::ground_truth(std::uint32_t index) const noexcept {
+  return slot_out(index) ? &truth_[index] : nullptr;
+}
+
+sim::RenderStatus SimSource::render_status(std::uint32_t index) const noexcept {
+  return slot_out(index) ? status_[index] : sim::RenderStatus::bad_image;
+}
+
+}  // namespace seamtrack::capture
