@@ -221,6 +221,9 @@ void RobotClient::finish(Outcome o, const Completion& c, TimePoint now) noexcept
   waiting_busy_ = false;
   const bool ok = o == Outcome::ok || o == Outcome::duplicate;
   const bool answered = ok || o == Outcome::rejected;
+  // Resends after 'manipulator operating' are the controller being busy, not
+  // the link losing anything: only the other resends degrade it.
+  const int link_attempts = attempts - busy_tries_;
 
   if (answered && link_ == LinkState::down) {
     // First answer after a loss: hold the robot before anything else runs.
@@ -235,7 +238,7 @@ void RobotClient::finish(Outcome o, const Completion& c, TimePoint now) noexcept
       set_link(LinkState::up, LinkReason::recovered, now);
     }
   } else if (link_ != LinkState::down) {
-    if (ok && attempts == 1) {
+    if (ok && link_attempts <= 1) {
       if (link_ != LinkState::up || reason_ != LinkReason::none) set_link(LinkState::up, LinkReason::none, now);
     } else if (ok) {
       set_link(LinkState::degraded, LinkReason::retransmissions, now);

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "seamtrack/geometry/pose.hpp"
 #include "seamtrack/robot/sim.hpp"
 #include "seamtrack/robot/units.hpp"
 
@@ -22,11 +23,27 @@ ControllerCode Model::move(const Move& m, TimePoint now) {
     ++rejected_busy_;
     return ControllerCode::manipulator_operating;
   }
-  // Frames other than base are treated as base here: the model has no kinematics
-  // of the arm, only of the tool point.
+  if (m.frame == Frame::tool) {
+    // The increment is expressed in the tool frame at the commanded target:
+    // translation along the tool axes, rotation about them (Rx Ry Rz as fixed
+    // angles, R = Rz Ry Rx, the position's convention).
+    using geometry::Vec3;
+    const geometry::Pose now_pose =
+        geometry::pose_from_xyz_rpy(Vec3(target_[0], target_[1], target_[2]), Vec3(target_[3], target_[4], target_[5]));
+    const geometry::Pose next =
+        now_pose * geometry::pose_from_xyz_rpy(Vec3(m.d[0], m.d[1], m.d[2]), Vec3(m.d[3], m.d[4], m.d[5]));
+    const Vec3 rpy = geometry::rpy_from_rotation(next.linear());
+    for (int i = 0; i < 3; ++i) {
+      target_[i] = next.translation()[i];
+      // The same orientation, nearest to the old angles (no 2 pi jump to interpolate through).
+      target_[3 + i] = target_[3 + i] + std::remainder(rpy[i] - target_[3 + i], 2 * M_PI);
+    }
+  } else {
+    // Base, robot (no base axis: the same) and user frames (none defined: as base).
+    for (int i = 0; i < 6; ++i) target_[i] += m.d[i];
+  }
   for (int i = 0; i < 6; ++i) {
     seg_start_[i] = ref_[i];
-    target_[i] += m.d[i];
     seg_delta_[i] = target_[i] - ref_[i];
   }
   const double lin = std::hypot(seg_delta_[0], seg_delta_[1], seg_delta_[2]);

@@ -1,8 +1,10 @@
 // up6-sim: UP6 controller emulator. Prints one line per listener, then serves
 // until SIGINT/SIGTERM. Binds loopback unless --any-address is given.
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -45,6 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--latency-ms", latency_ms, "answer latency");
   app.add_option("--lag-s", lag, "time constant of the first-order position loop");
   app.add_option("--accel", o.model.accel_mm_s2, "path acceleration limit, mm/s^2");
+  std::vector<double> start;
+  app.add_option("--start", start, "start position X,Y,Z,RX,RY,RZ (mm, deg; base frame)")->delimiter(',')->expected(6);
   app.add_flag("--queue-moves", queue_moves, "blend a move sent while one runs instead of rejecting it with 0x2010");
   CLI11_PARSE(app, argc, argv);
   if (udp.empty() && tcp.empty() && !serial && can_iface.empty()) {
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
   o.faults.answer_latency = std::chrono::microseconds(static_cast<long long>(latency_ms * 1000));
   o.model.lag_s = lag;
   o.model.reject_while_running = !queue_moves;
+  for (std::size_t i = 0; i < start.size(); ++i) o.model.start.p[i] = i < 3 ? start[i] : start[i] * M_PI / 180;
 
   try {
     sim::Simulator s(o);

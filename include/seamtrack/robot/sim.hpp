@@ -1,6 +1,7 @@
 // up6-sim: the controller side of all four links, in-process or as a binary.
 // A kinematic model of the tool point (moves at the commanded speed with an
-// acceleration limit, followed through the first-order lag of §6.2.2), servo /
+// acceleration limit, followed through the first-order lag of §6.2.2; tool-frame
+// increments along and about the tool's own axes, the others in base), servo /
 // hold / alarm states, and seeded fault injection on every link. Test
 // infrastructure: it may allocate and lock; the host side may not.
 #pragma once
@@ -38,7 +39,7 @@ public:
   void update(TimePoint now);
   Status status(TimePoint now);
   Position position(TimePoint now);
-  Position commanded() const;  // sum of every executed increment
+  Position commanded() const;  // the target: every executed increment composed in its frame
   ControllerCode hold(bool on, TimePoint now);
   ControllerCode servo(bool on, TimePoint now);
   ControllerCode reset_alarm(TimePoint now);
