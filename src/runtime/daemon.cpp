@@ -144,10 +144,22 @@ void Daemon::capture_loop() noexcept {
   const std::int64_t reopen_ns = std::int64_t(config_.capture.reopen_interval_ms) * 1'000'000;
   std::int64_t next_reopen = 0;
   capture::FrameView view;
+  const int buffers = source_->format().buffers;
+  int with_servo = 0;  // buffers in the ring or being processed
   while (running_.load(std::memory_order_acquire)) {
     heartbeat_[0].fetch_add(1, std::memory_order_relaxed);
     std::uint32_t back;
-    while (ring_.take_returned(back)) source_->requeue(back);
+    while (ring_.take_returned(back)) {
+      source_->requeue(back);
+      --with_servo;
+    }
+    // The servo holds every buffer (it fell behind): waiting on the source could
+    // only time out and call a healthy camera stalled. Wait for one to come back.
+    if (with_servo >= buffers && !camera_lost_.load(std::memory_order_relaxed)) {
+      timespec ts{0, 200'000};
+      nanosleep(&ts, nullptr);
+      continue;
+    }
     if (camera_lost_.load(std::memory_order_relaxed)) {
       const std::int64_t now = mono_ns();
       if (now >= next_reopen) {
@@ -179,6 +191,7 @@ void Daemon::capture_loop() noexcept {
           ring_drops_.fetch_add(1, std::memory_order_relaxed);
           break;
         }
+        ++with_servo;
         const std::uint64_t one = 1;
         if (write(frame_event_, &one, sizeof one) < 0) {
         }

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -22,17 +23,26 @@ SimCell::SimCell(SimCellOptions options) : options_(std::move(options)) {
   if (!mkdtemp(tmpl.data())) throw Error("sim cell: cannot create a temporary directory");
   dir_ = tmpl;
   const fs::path frames = fs::path(dir_) / "frames";
-  fs::create_directory(frames);
+  const fs::path scene = fs::path(dir_) / "scene.yaml";
+  std::ofstream(scene) << options_.scene_yaml;
 
-  sim::Renderer renderer(sim::parse_scene(options_.scene_yaml, "sim cell scene"));
+  sim::Renderer renderer(sim::parse_scene(options_.scene_yaml, scene.string()));
   width_ = renderer.width();
   height_ = renderer.height();
-  sim::GroundTruth gt = renderer.make_ground_truth();
-  cv::Mat img(height_, width_, CV_8UC1);
-  for (int k = 0; k < options_.frames; ++k) {
-    renderer.render_frame(std::uint64_t(k), {img.data, img.cols, img.rows, std::ptrdiff_t(img.step)}, gt);
-    const fs::path file = frames / ("frame" + std::to_string(k) + ".png");
-    if (!cv::imwrite(file.string(), img)) throw Error("sim cell: cannot write " + file.string());
+  std::string capture;
+  if (options_.source == CellSource::sim) {
+    // Open loop (the scene's motion): seamd does not publish the robot's pose to the source yet.
+    capture = "capture: {source: sim, sim: {scene: '" + scene.string() + "', pose: scene}";
+  } else {
+    fs::create_directory(frames);
+    sim::GroundTruth gt = renderer.make_ground_truth();
+    cv::Mat img(height_, width_, CV_8UC1);
+    for (int k = 0; k < options_.frames; ++k) {
+      renderer.render_frame(std::uint64_t(k), {img.data, img.cols, img.rows, std::ptrdiff_t(img.step)}, gt);
+      const fs::path file = frames / ("frame" + std::to_string(k) + ".png");
+      if (!cv::imwrite(file.string(), img)) throw Error("sim cell: cannot write " + file.string());
+    }
+    capture = "capture: {source: replay, replay: {dir: '" + frames.string() + "', loop: true}";
   }
 
   robot_ = std::make_unique<robot::sim::Simulator>(robot::sim::SimOptions{});
@@ -40,8 +50,7 @@ SimCell::SimCell(SimCellOptions options) : options_(std::move(options)) {
   robot_->start();
 
   const std::string yaml =
-      "capture: {source: replay, fps: " + std::to_string(options_.fps) +
-      ", timeout_ms: 500, buffers: 8, replay: {dir: '" + frames.string() + "', loop: true}}\n" +
+      capture + ", fps: " + std::to_string(options_.fps) + ", timeout_ms: 500, buffers: 8}\n" +
       "robot: {transport: udp, udp: {address: '127.0.0.1:" + std::to_string(port_) + "'}}\n" +
       "status: {socket: '" + (fs::path(dir_) / "seamd.sock").string() + "'}\n" + options_.extra_yaml;
   config::Config cfg = config::parse_config(yaml, "sim cell config");
@@ -84,9 +93,10 @@ bool SimCell::track(std::chrono::milliseconds timeout) {
 
 std::string SimCell::describe() const {
   std::string threads;
-  for (const auto& t : daemon_->handle({{"cmd", "stats"}}, Peer{})["threads"])
+  const nlohmann::json stats = daemon_->handle({{"cmd", "stats"}}, Peer{});
+  for (const auto& t : stats["threads"])
     threads += (threads.empty() ? "" : "/") + t["policy"].get<std::string>();
-  return "replay " + std::to_string(width_) + "x" + std::to_string(height_) + " at " +
+  return std::string(options_.source == CellSource::sim ? "sim (scene motion) " : "replay ") + std::to_string(width_) + "x" + std::to_string(height_) + " at " +
          std::to_string(int(options_.fps)) + " fps, up6-sim udp, threads " + threads;
 }
 

@@ -39,16 +39,28 @@ bool same(const capture::FrameView& v, const cv::Mat& m) {
   return true;
 }
 
+// An empty directory named after the running test, and a replay config of w x h
+// delivering as fast as consumed.
+fs::path fresh_dir(const std::string& prefix) {
+  const fs::path d =
+      fs::path(testing::TempDir()) / (prefix + testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+config::CaptureConfig replay_config(int w, int h) {
+  config::CaptureConfig c = config::default_capture(w, h);
+  c.source = config::SourceKind::replay;
+  c.fps = 0;
+  return c;
+}
+
 class Replay : public testing::Test {
 protected:
   void SetUp() override {
-    dir_ = fs::path(testing::TempDir()) / ("replay-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    cfg_ = config::default_capture(kW, kH);
-    cfg_.source = config::SourceKind::replay;
+    dir_ = fresh_dir("replay-");
+    cfg_ = replay_config(kW, kH);
     cfg_.replay.dir = dir_.string();
-    cfg_.fps = 0;
   }
   void TearDown() override { fs::remove_all(dir_); }
   void write(const std::string& name, const cv::Mat& m) { ASSERT_TRUE(cv::imwrite((dir_ / name).string(), m)); }
@@ -232,13 +244,9 @@ protected:
     return bgr;
   }
   void SetUp() override {
-    dir_ = fs::path(testing::TempDir()) / ("replay-video-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    cfg_ = config::default_capture(kVW, kVH);
-    cfg_.source = config::SourceKind::replay;
+    dir_ = fresh_dir("replay-video-");
+    cfg_ = replay_config(kVW, kVH);
     cfg_.replay.video = (dir_ / "run.avi").string();
-    cfg_.fps = 0;
   }
   void TearDown() override { fs::remove_all(dir_); }
   void write_video(int frames, int w = kVW, int h = kVH) {

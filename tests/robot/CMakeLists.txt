@@ -2,7 +2,7 @@ seamtrack_test(robot_codec_tests SOURCES codec_test.cpp DEPS seamtrack_robot LAB
 seamtrack_test(robot_link_tests SOURCES link_test.cpp DEPS seamtrack_robot LABELS "robot;tsan")
 seamtrack_test(robot_config_tests SOURCES robot_config_test.cpp DEPS seamtrack_robot LABELS robot)
 # QEMU guest program (vcan0): built into bin/, not registered with CTest.
-seamtrack_tool(vmtest-can SOURCES vmtest_can.cpp DEPS seamtrack_robot)
+seamtrack_tool(vmtest-can SOURCES vmtest_can.cpp DEPS seamtrack_robot NO_INSTALL)
 seamtrack_test(robot_alloc_tests SOURCES alloc_test.cpp DEPS seamtrack_alloc_counter seamtrack_robot LABELS robot)
 # The replaced operator new/delete pair malloc/free; GCC cannot see that they match.
 set_property(SOURCE alloc_test.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)

@@ -69,6 +69,7 @@ TEST(DaemonSteadyState, TaggedThreadsAreCounted) {
 TEST(DaemonSteadyState, NoAllocationOnTheRealTimePathOver10000Frames) {
   runtime::set_thread_start_hook(&tag);
   runtime::SimCellOptions o;
+  o.source = runtime::CellSource::replay;  // rendered once: the run takes seconds
   o.fps = 1000;
   o.extra_yaml = "log: {level: warn, sink: plain}\n";
   runtime::SimCell cell(o);

@@ -17,6 +17,9 @@ check_prefix() {
   for exe in seamd seamctl seam-render seam-extract seam-calib up6-sim; do
     [ -x "$root$prefix/bin/$exe" ] || fail "$prefix: bin/$exe not installed"
   done
+  # Only the product's programs (no test or guest programs).
+  local extra; extra=$(ls "$root$prefix/bin" | grep -vxE 'seamd|seamctl|seam-render|seam-extract|seam-calib|up6-sim|seam-bench' || true)
+  [ -z "$extra" ] || fail "$prefix: bin holds more than the tools: $extra"
   local unit="$root$prefix/lib/systemd/system/seamd.service"
   [ -f "$unit" ] || fail "$prefix: no unit in lib/systemd/system"
   grep -q '@' "$unit" && fail "$prefix: unit has unsubstituted @...@: $(grep '@' "$unit")"

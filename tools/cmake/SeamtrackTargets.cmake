@@ -28,12 +28,15 @@ function(seamtrack_stage name)
   set_target_properties(seamtrack_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# seamtrack_tool(NAME SOURCES... [DEPS ...]) -> executable <build>/bin/NAME
+# seamtrack_tool(NAME SOURCES... [DEPS ...] [NO_INSTALL]) -> executable <build>/bin/NAME,
+# installed into bin unless NO_INSTALL (test programs).
 function(seamtrack_tool name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE seamtrack_options ${ARG_DEPS})
-  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endfunction()
 
 # seamtrack_test(NAME SOURCES... [DEPS ...]) -> gtest binary registered with CTest

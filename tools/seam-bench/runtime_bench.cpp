@@ -7,7 +7,7 @@
 //   Runtime/Ring/Latency/spin         push → pop seen by a spinning consumer (one-way, cross-CPU)
 //   Runtime/Ring/Latency/eventfd      push + eventfd → poll() wake-up → pop, as seamd's capture and servo
 //   Runtime/ServoJitter/<policy>/<load>  1 ms clock_nanosleep(TIMER_ABSTIME) wake-up lateness
-//   Runtime/FrameToCommand/<fps>      seamd (runtime_daemon_bench.cpp)
+//   Runtime/FrameToCommand/<src>/<fps>  seamd on the sim or replay source (runtime_daemon_bench.cpp)
 #include <pthread.h>
 #include <poll.h>
 #include <sched.h>

@@ -1,4 +1,4 @@
-// Runtime/FrameToCommand/<fps>: the whole seamd path in this process (capture
+// Runtime/FrameToCommand/<source>/<fps>: the whole seamd path in this process (capture
 // thread → frame ring → servo: vision, control, safety → command mailbox →
 // robot-I/O thread → up6-sim over UDP on loopback), taught and tracking; the
 // figure is the daemon's own frame_to_command histogram (frame timestamp →
@@ -23,8 +23,9 @@
 namespace {
 using namespace seamtrack;
 
-void frame_to_command(benchmark::State& state, double fps) {
+void frame_to_command(benchmark::State& state, runtime::CellSource source, double fps) {
   runtime::SimCellOptions o;
+  o.source = source;
   o.fps = fps;
   o.extra_yaml = "log: {level: warn, sink: plain}\n";
   runtime::SimCell cell(o);
@@ -51,10 +52,16 @@ void frame_to_command(benchmark::State& state, double fps) {
 }  // namespace
 
 void seamtrack::bench::register_frame_to_command() {
-  for (const int fps : {200, 500, 1000})
-    benchmark::RegisterBenchmark(("Runtime/FrameToCommand/" + std::to_string(fps)).c_str(), frame_to_command,
-                                 double(fps))
-        ->Iterations(1)
-        ->UseRealTime()
-        ->Unit(benchmark::kMillisecond);
+  // sim: rendered on the capture thread at delivery; replay: rendered once, so
+  // the capture thread only hands out buffers.
+  for (const auto source : {runtime::CellSource::sim, runtime::CellSource::replay})
+    for (const int fps : {200, 500, 1000})
+      benchmark::RegisterBenchmark(("Runtime/FrameToCommand/" +
+                                    std::string(source == runtime::CellSource::sim ? "sim/" : "replay/") +
+                                    std::to_string(fps))
+                                       .c_str(),
+                                   frame_to_command, source, double(fps))
+          ->Iterations(1)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
 }

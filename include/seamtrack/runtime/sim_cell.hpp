@@ -1,6 +1,8 @@
 // A simulated welding cell in one process, for seam-bench and the daemon-wide
-// tests: seamd's Daemon on rendered stripe frames (replayed at a set rate), the
-// UP6 controller emulator on loopback UDP, everything in a temporary directory.
+// tests: seamd's Daemon on stripe frames from the simulator (`capture.source:
+// sim`, rendered on the capture thread from the scene's motion) or rendered
+// once and replayed, the UP6 controller emulator on loopback UDP, everything
+// in a temporary directory.
 // Start-up only: the constructor renders, writes and starts (throws on failure).
 #pragma once
 
@@ -18,10 +20,17 @@ class Simulator;
 
 namespace seamtrack::runtime {
 
+enum class CellSource { sim, replay };
+
 struct SimCellOptions {
-  double fps = 200;                                  // capture.fps
-  std::string scene_yaml = "joint: {type: v_groove}\n";  // sim::parse_scene text
-  int frames = 50;                                   // rendered once, replayed in a loop
+  CellSource source = CellSource::sim;
+  double fps = 200;  // capture.fps
+  // sim::parse_scene text: a straight 400 mm V-groove travelled at 10 mm/s.
+  std::string scene_yaml =
+      "joint: {type: v_groove, included_angle_deg: 60, depth: 8}\n"
+      "path: {start: [0, 0, 0], heading_deg: 0, segments: [{line: 400}]}\n"
+      "motion: {speed: 10, fps: 25, start: 20}\n";
+  int frames = 50;                                   // replay: rendered once, replayed in a loop
   std::string extra_yaml;                            // more daemon config (top-level keys not set here)
 };
 
@@ -40,7 +49,7 @@ public:
   nlohmann::json status() { return request("status"); }
   Daemon& daemon() noexcept { return *daemon_; }
   const std::string& error() const noexcept { return error_; }
-  // "replay 768x576 at 200 fps, robot udp 127.0.0.1:P, threads fifo/fifo/fifo"
+  // "sim 768x576 at 200 fps, up6-sim udp, threads fifo/fifo/fifo"
   std::string describe() const;
 
 private:
