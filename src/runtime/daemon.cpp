@@ -5,15 +5,21 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "seamtrack/capture/make_source.hpp"
+#include "seamtrack/capture/sim_source.hpp"
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/geometry/pose.hpp"
 #include "seamtrack/robot/factory.hpp"
 
 namespace seamtrack::runtime {
 namespace {
+
+// Longest a real-time thread blocks between heartbeats: the supervisor feeds the
+// systemd watchdog (WatchdogSec=2s, fed every 1 s) only while all of them advance.
+constexpr int kHeartbeatSliceMs = 100;
 
 std::int64_t mono_ns() noexcept {
   timespec ts{};
@@ -38,6 +44,8 @@ void Daemon::start() {
   auto logger = log::get("seamd");
   // Everything that allocates happens here, before any real-time thread runs.
   source_ = capture::make_frame_source(config_.capture);
+  // Closed loop: the simulator renders from the pose the robot-I/O thread reads.
+  if (auto* sim = dynamic_cast<capture::SimSource*>(source_.get())) sim->attach_pose(&pose_cell_);
   pipeline_ = std::make_unique<vision::Pipeline>(config_.vision, config_.sensor);
   result_ = pipeline_->make_result();
 
@@ -138,10 +146,17 @@ void Daemon::send_hold(std::int64_t now_ns) noexcept {
 
 void Daemon::capture_loop() noexcept {
   const auto timeout = std::chrono::milliseconds(config_.capture.timeout_ms);
+  // Waits in slices so the heartbeat (what feeds the systemd watchdog) keeps
+  // advancing while the camera is silent; the stall is judged on the timeout.
+  const auto slice = std::min(timeout, std::chrono::milliseconds(kHeartbeatSliceMs));
+  const std::int64_t timeout_ns = std::int64_t(config_.capture.timeout_ms) * 1'000'000;
+  std::int64_t last_frame_ns = mono_ns();
+  std::uint64_t stalls = 0;
   const std::int64_t reopen_ns = std::int64_t(config_.capture.reopen_interval_ms) * 1'000'000;
   std::int64_t next_reopen = 0;
-  int in_flight = 0;  // buffers pushed to the servo and not yet given back
+  int in_flight = 0;  // buffers pushed to the servo (in the ring or being processed), not yet given back
   capture::FrameView view;
+  const int buffers = source_->format().buffers;
   while (running_.load(std::memory_order_acquire)) {
     heartbeat_[0].fetch_add(1, std::memory_order_relaxed);
     std::uint32_t back;
@@ -149,12 +164,21 @@ void Daemon::capture_loop() noexcept {
       --in_flight;
       if (!camera_lost_.load(std::memory_order_relaxed)) source_->requeue(back);
     }
+    // The servo holds every buffer (it fell behind): waiting on the source could
+    // only time out and call a healthy camera stalled. Wait for one to come back.
+    if (in_flight >= buffers && !camera_lost_.load(std::memory_order_relaxed)) {
+      last_frame_ns = mono_ns();  // the servo is behind, not the camera
+      timespec ts{0, 200'000};
+      nanosleep(&ts, nullptr);
+      continue;
+    }
     if (camera_lost_.load(std::memory_order_relaxed)) {
       const std::int64_t now = mono_ns();
       // recover() unmaps the buffers: not while the servo may still read one.
       if (now >= next_reopen && in_flight == 0) {
         next_reopen = now + reopen_ns;
         if (source_->recover()) {
+          last_frame_ns = mono_ns();
           camera_lost_ = false;
           cap_log_.info("camera recovered");
         }
@@ -164,15 +188,15 @@ void Daemon::capture_loop() noexcept {
       }
       continue;
     }
-    const capture::CaptureStatus st = source_->next(view, timeout);
+    const capture::CaptureStatus st = source_->next(view, slice);
     const capture::CaptureStats cs = source_->stats();
     published_.cap_delivered.store(cs.frames, std::memory_order_relaxed);
     published_.cap_dropped.store(cs.dropped, std::memory_order_relaxed);
     published_.cap_rejected.store(cs.rejected, std::memory_order_relaxed);
-    published_.cap_timeouts.store(cs.timeouts, std::memory_order_relaxed);
     published_.cap_recoveries.store(cs.recoveries, std::memory_order_relaxed);
     switch (st) {
       case capture::CaptureStatus::ok: {
+        last_frame_ns = mono_ns();
         camera_stalled_.store(false, std::memory_order_relaxed);
         const FrameDesc d{view.index, view.sequence, view.timestamp_ns, view.bytesused, view.flags,
                           view.data, view.width, view.height, view.stride};
@@ -189,7 +213,10 @@ void Daemon::capture_loop() noexcept {
       }
       case capture::CaptureStatus::again: break;
       case capture::CaptureStatus::timeout:
-        if (!camera_stalled_.exchange(true)) cap_log_.warn("no frame for {} ms: camera stalled", timeout.count());
+        if (mono_ns() - last_frame_ns >= timeout_ns && !camera_stalled_.exchange(true)) {
+          cap_log_.warn("no frame for {} ms: camera stalled", timeout.count());
+          published_.cap_timeouts.store(++stalls, std::memory_order_relaxed);
+        }
         break;
       case capture::CaptureStatus::end_of_stream:
         if (!end_of_stream_.exchange(true)) cap_log_.info("end of stream");
@@ -217,7 +244,7 @@ void Daemon::servo_loop() noexcept {
   while (running_.load(std::memory_order_acquire)) {
     heartbeat_[1].fetch_add(1, std::memory_order_relaxed);
     pollfd p{frame_event_, POLLIN, 0};
-    const int r = poll(&p, 1, timeout_ms / 4 > 0 ? timeout_ms / 4 : 1);
+    const int r = poll(&p, 1, std::clamp(timeout_ms / 4, 1, kHeartbeatSliceMs));
     const std::int64_t now = mono_ns();
     OperatorCommand op;
     while (operator_queue_.try_pop(op)) apply_operator(op, now);
@@ -442,6 +469,7 @@ void Daemon::robot_loop() noexcept {
           snap.have_pose = true;
           snap.w_T_e = pose_of(res.position);
           snap.pose_ns = mono_ns();
+          pose_cell_.publish(snap.w_T_e, snap.pose_ns);
         }
       } else if (res.kind == robot::Request::Kind::move) {
         robot_rtt_hist_.record(std::chrono::duration_cast<std::chrono::nanoseconds>(res.completed - res.submitted).count());

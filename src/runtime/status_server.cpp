@@ -58,6 +58,20 @@ struct Client {
 
 }  // namespace
 
+bool StatusServer::parse_request(const std::string& line, nlohmann::json& request, std::string& error) {
+  try {
+    request = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception& e) {
+    error = std::string("request is not JSON: ") + e.what();
+    return false;
+  }
+  if (!request.is_object() || !request.contains("cmd") || !request["cmd"].is_string()) {
+    error = "request must be an object with a string \"cmd\"";
+    return false;
+  }
+  return true;
+}
+
 bool StatusServer::is_control_command(const std::string& cmd) noexcept {
   return cmd == "teach" || cmd == "start" || cmd == "stop" || cmd == "hold" || cmd == "resume" || cmd == "set" ||
          cmd == "reload";
@@ -150,16 +164,10 @@ void StatusServer::run() noexcept {
   const auto handle_line = [&](Client& c, const std::string& line) {
     requests_.fetch_add(1, std::memory_order_relaxed);
     nlohmann::json req;
-    try {
-      req = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
+    std::string error;
+    if (!parse_request(line, req, error)) {
       bad_.fetch_add(1, std::memory_order_relaxed);
-      reply(c, {{"ok", false}, {"error", std::string("request is not JSON: ") + e.what()}});
-      return;
-    }
-    if (!req.is_object() || !req.contains("cmd") || !req["cmd"].is_string()) {
-      bad_.fetch_add(1, std::memory_order_relaxed);
-      reply(c, {{"ok", false}, {"error", "request must be an object with a string \"cmd\""}});
+      reply(c, {{"ok", false}, {"error", error}});
       return;
     }
     const std::string cmd = req["cmd"];

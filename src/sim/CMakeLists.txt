@@ -3,4 +3,5 @@ seamtrack_stage(sim
   DEPS seamtrack_geometry seamtrack_config nlohmann_json::nlohmann_json)
 # sqrt without errno and the full vectoriser cost model, so the per-row loops of
 # the frame composition vectorise (GCC 12 at -O2 refuses loops needing alias checks).
-target_compile_options(seamtrack_sim PRIVATE -fno-math-errno -fvect-cost-model=dynamic)
+target_compile_options(seamtrack_sim PRIVATE -fno-math-errno
+  $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>)

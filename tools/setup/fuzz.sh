@@ -11,7 +11,7 @@ cd "$(dirname "$0")/../.."
 
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 FUZZ_SECONDS=${FUZZ_SECONDS:-20}
-TARGETS=${FUZZ_TARGETS:-"hses_answer hostctrl_reply bsc_receiver can_frames config_yaml"}
+TARGETS=${FUZZ_TARGETS:-"hses_answer hostctrl_reply bsc_receiver can_frames config_yaml scene_yaml vision_frames status_requests"}
 JOBS=${JOBS:-2}
 
 CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

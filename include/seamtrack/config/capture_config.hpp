@@ -26,8 +26,20 @@ std::string_view to_string(SourceKind k) noexcept;
 
 struct ReplayConfig {
   std::string dir;                     // PNG frames, played in natural name order
+  std::string video;                   // or a video file (OpenCV videoio), in its frame order
   bool loop = false;                   // start again at the end instead of end_of_stream
   std::uint64_t max_bytes = 1ull << 30;  // all frames are decoded at start; refuse more than this
+};
+
+// Where the simulator source takes the pose it renders from.
+enum class SimPose : std::uint8_t {
+  robot,  // the robot's pose as the robot-I/O thread last read it (closed loop)
+  scene,  // the scene's own motion (open loop, like seam-render)
+};
+
+struct SimCaptureConfig {
+  std::string scene;                 // scene YAML (docs/simulator.md), resolved against the config's directory
+  SimPose pose = SimPose::robot;
 };
 
 struct CaptureConfig {
@@ -44,6 +56,7 @@ struct CaptureConfig {
   int timeout_ms = 200;            // no frame for this long: camera stalled
   int reopen_interval_ms = 500;    // between recovery attempts after the device went away
   ReplayConfig replay{};
+  SimCaptureConfig sim{};
 };
 
 inline constexpr int kMinCaptureBuffers = 4;

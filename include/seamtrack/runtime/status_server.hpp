@@ -58,6 +58,10 @@ public:
   // Commands that change anything; only peers that may_control get them.
   static bool is_control_command(const std::string& cmd) noexcept;
 
+  // One request line: true with `request` set to a JSON object that has a string
+  // "cmd", or false with `error` saying why not.
+  static bool parse_request(const std::string& line, nlohmann::json& request, std::string& error);
+
 private:
   void run() noexcept;
 
