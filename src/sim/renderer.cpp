@@ -190,12 +190,12 @@ void Renderer::sample_profile(const Profile& p) noexcept {
   double s_guess = seam_s_;
   for (std::size_t i = 0; i < p.size; ++i) {
     const auto& seg = p.segments[i];
-    const bool last_of_piece = i + 1 == p.size || p.segments[i + 1].piece != seg.piece;
     const double len = (seg.b - seg.a).norm();
     const int n = std::max(1, int(std::ceil(len / step)));
     const Vec2 n2 = segment_normal(seg);
     for (int k = 0; k <= n; ++k) {
-      if (k == n && !last_of_piece) break;  // the next segment starts here
+      // Every segment's end is sampled (the next segment repeats it): when the next
+      // face is unseen, the run must still end exactly at the corner.
       // Far outside the image: stride ahead (the projection moves < 1 px per step).
       if (k > 0 && k < n - 8 && n_samples_ > 0 && far_outside(samples_[n_samples_ - 1].pixel) &&
           samples_[n_samples_ - 1].segment == i) k += 7;
@@ -335,15 +335,14 @@ void Renderer::fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const
   fp.end_effector = sensor_.e_T_c() * fp.camera;
   if (auto px = sensor_.camera().project(fp.camera)) fp.pixel = *px;
   fp.in_image = fp.pixel.x() >= -0.5 && fp.pixel.x() <= w_ - 0.5 && fp.pixel.y() >= -0.5 && fp.pixel.y() <= h_ - 0.5;
-  // On the stripe only if it lies on a surface segment that is lit and seen.
-  for (std::size_t i = 0; i < p.size; ++i) {
+  // On the stripe if it lies on a surface segment that is lit and seen (a corner
+  // lies on two: one of them may face away).
+  for (std::size_t i = 0; i < p.size && fp.in_image && !fp.on_stripe; ++i) {
     const auto& s = p.segments[i];
     const Vec2 e = s.b - s.a;
     const double t = std::clamp((q - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    if ((s.a + t * e - q).norm() < 1e-6) {
-      fp.on_stripe = fp.in_image && sees(p, hit, q.x(), q.y(), i, true) && sees(p, hit, q.x(), q.y(), i, false);
-      break;
-    }
+    if ((s.a + t * e - q).norm() < 1e-6)
+      fp.on_stripe = sees(p, hit, q.x(), q.y(), i, true) && sees(p, hit, q.x(), q.y(), i, false);
   }
 }
 
@@ -428,39 +427,109 @@ void Renderer::draw_disc(const Vec2& c, double sigma, double peak) noexcept {
   }
 }
 
-void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
+namespace {
+// Standard normal CDF: the fraction of a blurred half-line's light at distance z sigma inside its end.
+double phi(double z) noexcept { return 0.5 * std::erfc(-z * M_SQRT1_2); }
+}  // namespace
+
+// A stripe run ends where its surface ends (a plate edge, an unseen face) or turns
+// onto a much dimmer face (a butt joint's gap wall, lit at grazing incidence): the
+// lens blurs that end like any edge, so along the stripe the brightness goes from
+// the run's own to level[e] times it (0 at a true end) through Phi of the distance,
+// half-way exactly at the end point, inside and beyond it. level[e] = 1: no fade.
+void Renderer::draw_run(std::span<const Sample> run, float scale, float dv, const double level[2]) noexcept {
   const double skew = scene_.optics.skew;
-  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
-    const Sample &a = s[i], &b = s[i + 1];
-    if (!joined(a, b, profile_)) {
-      // Round off run ends so a broken stripe does not end in a hard edge.
-      if (a.ok && (i == 0 || !joined(s[i - 1], a, profile_)) && !(b.ok && joined(a, b, profile_)))
-        draw_disc(a.pixel + Vec2(0, dv), a.sigma, a.intensity * scale);
-      continue;
-    }
-    const Vec2 pa = a.pixel + Vec2(0, dv), pb = b.pixel + Vec2(0, dv);
+  const Vec2 off(0, dv);
+  if (run.size() == 1 || (run.front().pixel - run.back().pixel).squaredNorm() < 1e-6) {
+    draw_disc(run.front().pixel + off, run.front().sigma, run.front().intensity * scale);
+    return;
+  }
+  // Ends and their outward directions (the first/last sample apart from the end).
+  const Vec2 p0 = run.front().pixel + off, p1 = run.back().pixel + off;
+  std::size_t k0 = 1, k1 = run.size() - 2;
+  while (k0 + 1 < run.size() && (run[k0].pixel + off - p0).squaredNorm() < 1e-6) ++k0;
+  while (k1 > 0 && (run[k1].pixel + off - p1).squaredNorm() < 1e-6) --k1;
+  const Vec2 t0 = (p0 - run[k0].pixel - off).normalized(), t1 = (p1 - run[k1].pixel - off).normalized();
+  const double s0 = run.front().sigma, s1 = run.back().sigma;
+  auto end_factor = [&](const Vec2& x) {
+    const double d0 = (p0 - x).dot(t0), d1 = (p1 - x).dot(t1);  // inside distances, px
+    const double f0 = level[0] < 1 && d0 < 4 * s0 ? level[0] + (1 - level[0]) * phi(d0 / s0) : 1.0;
+    const double f1 = level[1] < 1 && d1 < 4 * s1 ? level[1] + (1 - level[1]) * phi(d1 / s1) : 1.0;
+    return f0 * f1;
+  };
+  for (std::size_t i = 0; i + 1 < run.size(); ++i) {
+    const Sample &a = run[i], &b = run[i + 1];
+    const Vec2 pa = a.pixel + off, pb = b.pixel + off;
     const double du = pb.x() - pa.x(), dvv = pb.y() - pa.y();
     if (std::abs(du) >= std::abs(dvv)) {
+      if (du == 0) continue;
       const double stretch = std::sqrt(1 + (dvv / du) * (dvv / du));
       const int u0 = int(std::floor(std::min(pa.x(), pb.x()))) + 1, u1 = int(std::floor(std::max(pa.x(), pb.x())));
       for (int u = std::max(u0, 0); u <= std::min(u1, w_ - 1); ++u) {
         const double t = (u - pa.x()) / du;
         const double sg = (a.sigma + t * (b.sigma - a.sigma)) * stretch;
-        draw_column_gauss(u, pa.y() + t * dvv, sg, sg * skew, (a.intensity + t * (b.intensity - a.intensity)) * scale,
-                          far_is_down_);
+        const Vec2 x(u, pa.y() + t * dvv);
+        draw_column_gauss(u, x.y(), sg, sg * skew,
+                          (a.intensity + t * (b.intensity - a.intensity)) * scale * end_factor(x), far_is_down_);
       }
     } else {
       const double stretch = std::sqrt(1 + (du / dvv) * (du / dvv));
       const int v0 = int(std::floor(std::min(pa.y(), pb.y()))) + 1, v1 = int(std::floor(std::max(pa.y(), pb.y())));
       for (int v = std::max(v0, 0); v <= std::min(v1, h_ - 1); ++v) {
         const double t = (v - pa.y()) / dvv;
-        draw_row_gauss(v, pa.x() + t * du, (a.sigma + t * (b.sigma - a.sigma)) * stretch,
-                       (a.intensity + t * (b.intensity - a.intensity)) * scale);
+        const Vec2 x(pa.x() + t * du, v);
+        draw_row_gauss(v, x.x(), (a.sigma + t * (b.sigma - a.sigma)) * stretch,
+                       (a.intensity + t * (b.intensity - a.intensity)) * scale * end_factor(x));
       }
     }
-    // The last sample of a run gets its end cap.
-    if (i + 2 >= s.size() || !joined(b, s[i + 2], profile_)) draw_disc(pb, b.sigma, b.intensity * scale);
-    if (i == 0 || !joined(s[i - 1], a, profile_)) draw_disc(pa, a.sigma, a.intensity * scale);
+  }
+  // Beyond each end: the blurred tail, continuing the end's direction for 4 sigma.
+  for (int e = 0; e < 2; ++e) {
+    if (level[e] >= 1) continue;
+    const Vec2 p = e == 0 ? p0 : p1, t = e == 0 ? t0 : t1;
+    const double sg = e == 0 ? s0 : s1;
+    const double peak = (e == 0 ? run.front().intensity : run.back().intensity) * scale;
+    auto tail = [&](double d) { return peak * (level[e] + (1 - level[e]) * phi(-d / sg)); };
+    if (std::abs(t.x()) >= std::abs(t.y())) {
+      const int step = t.x() > 0 ? 1 : -1;
+      for (int u = step > 0 ? int(std::floor(p.x())) + 1 : int(std::ceil(p.x())) - 1;; u += step) {
+        const double d = (u - p.x()) / t.x();
+        if (d > 4 * sg || u < -1 || u > w_) break;
+        draw_column_gauss(u, p.y() + d * t.y(), sg / std::abs(t.x()), sg * skew / std::abs(t.x()), tail(d),
+                          far_is_down_);
+      }
+    } else {
+      const int step = t.y() > 0 ? 1 : -1;
+      for (int v = step > 0 ? int(std::floor(p.y())) + 1 : int(std::ceil(p.y())) - 1;; v += step) {
+        const double d = (v - p.y()) / t.y();
+        if (d > 4 * sg || v < -1 || v > h_) break;
+        draw_row_gauss(v, p.x() + d * t.x(), sg / std::abs(t.y()), tail(d));
+      }
+    }
+  }
+}
+
+void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
+  // Two samples at one point: a corner, between faces or pieces.
+  auto meets = [](const Sample& a, const Sample& b) { return a.ok && b.ok && (a.pixel - b.pixel).squaredNorm() < 1.0; };
+  // Brighter than the face it turns onto by more than this: the step is blurred.
+  constexpr double kStep = 0.9;
+  auto step = [&](const Sample& a, const Sample& b) { return meets(a, b) && b.intensity < kStep * a.intensity; };
+  for (std::size_t i = 0; i < s.size();) {
+    if (!s[i].ok) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j + 1 < s.size() && joined(s[j], s[j + 1], profile_) && !step(s[j], s[j + 1]) && !step(s[j + 1], s[j])) ++j;
+    auto level = [&](const Sample& end, bool has_next, std::size_t next) {
+      if (!has_next || !meets(end, s[next])) return 0.0;
+      return std::min(1.0, double(s[next].intensity) / std::max(1e-6, double(end.intensity)));
+    };
+    double lv[2] = {level(s[i], i > 0, i - 1), level(s[j], j + 1 < s.size(), j + 1)};
+    for (double& l : lv) l = l >= kStep ? 1.0 : l;
+    draw_run(s.subspan(i, j - i + 1), scale, dv, lv);
+    i = j + 1;
   }
 }
 

@@ -146,6 +146,60 @@ TEST(Renderer, ButtGapIsDark) {
   EXPECT_TRUE(le.on_stripe);
 }
 
+// Where a plate ends, the stripe's brightness along it (summed across the stripe)
+// falls to half exactly at the edge's ground truth: the lens blurs the end like any
+// edge, the end is neither cut short nor drawn long.
+namespace {
+double stripe_half_point(const test::Frame& f, const Vec2& edge, int inside) {
+  // `inside` is the side of the edge the stripe lies on (-1: smaller u). The stripe's
+  // line comes from the ground-truth centre 6..20 px inside the edge.
+  const int ua = int(std::lround(edge.x())) + inside * 20, ub = int(std::lround(edge.x())) + inside * 6;
+  const double va = f.gt.centre_v[std::size_t(ua)], vb = f.gt.centre_v[std::size_t(ub)];
+  const double slope = (vb - va) / (ub - ua);
+  auto column = [&](int u) {
+    const int vc = int(std::lround(vb + slope * (u - ub)));
+    double sum = 0;
+    for (int v = vc - 7; v <= vc + 7; ++v) sum += f.at(u, v);
+    return sum;
+  };
+  std::vector<double> plateau;
+  for (int u = ua; u != ub; u -= inside) plateau.push_back(column(u));
+  std::nth_element(plateau.begin(), plateau.begin() + long(plateau.size() / 2), plateau.end());
+  const double half = 0.5 * plateau[plateau.size() / 2];
+  for (int u = ub;; u -= inside) {
+    const double a = column(u), b = column(u - inside);
+    if (b < half) return u - inside * (a - half) / (a - b);
+  }
+}
+}  // namespace
+
+TEST(Renderer, StripeEndsAtTheEdgeGroundTruth) {
+  const std::string quiet = "optics: {read_noise: 0, shot_noise: 0}\n";
+  for (const char* joint : {"{type: butt, gap: 2, thickness: 6}", "{type: butt, gap: 3, thickness: 6, mismatch: 1}",
+                            "{type: lap, thickness: 4}"}) {
+    Renderer r = test::renderer(scene(joint, quiet));
+    for (double t : {0.0, 0.37, 0.81}) {
+      const auto f = test::render(r, r.pose_at(t));
+      ASSERT_EQ(f.status, RenderStatus::ok);
+      const auto& le = f.gt.features[std::size_t(Feature::left_edge)];
+      ASSERT_TRUE(le.on_stripe) << joint;
+      EXPECT_NEAR(stripe_half_point(f, le.pixel, -1), le.pixel.x(), 0.15) << joint << " left, t " << t;
+      const auto& re = f.gt.features[std::size_t(Feature::right_edge)];
+      if (re.defined) {
+        EXPECT_NEAR(stripe_half_point(f, re.pixel, +1), re.pixel.x(), 0.15) << joint << " right, t " << t;
+      }
+    }
+  }
+}
+
+// A step block's top corners are lit and seen even where the side face is not.
+TEST(Renderer, StepCornersAreOnTheStripe) {
+  Renderer r = test::renderer(scene("{type: step, height: 6, width: 16}"));
+  const auto f = test::render(r, r.pose_at(0));
+  EXPECT_TRUE(f.gt.features[std::size_t(Feature::left_edge)].on_stripe);
+  EXPECT_TRUE(f.gt.features[std::size_t(Feature::right_edge)].on_stripe);
+}
+
 // Occlusion: tilting the sensor about the seam until one groove wall hides the root
 // turns the root off the stripe, and the columns there lose their centre line.
 TEST(Renderer, GrooveWallsOccludeTheRoot) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -37,6 +38,7 @@ Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod metho
   vision::FrameResult r = pipeline.make_result();
   cv::Mat frame(renderer.height(), renderer.width(), CV_8UC1);
   Stats s;
+  const bool verbose = std::getenv("SEAMTRACK_VISION_VERBOSE") != nullptr;
   for (int k = 0; k < frames; ++k) {
     const auto st = renderer.render_frame(static_cast<std::uint64_t>(k), {frame.data, frame.cols, frame.rows,
                                                                           static_cast<std::ptrdiff_t>(frame.step)}, gt);
@@ -52,9 +54,13 @@ Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod metho
       continue;
     }
     ++s.visible;
+    const double e = r.ok() ? (r.seam.uv - sp.pixel).norm() : NAN;
+    if (verbose && !(e < 0.5))  // SEAMTRACK_VISION_VERBOSE=1: the frames that miss, for diagnosis
+      std::printf("  frame %d: %s %s seam (%.2f, %.2f) truth (%.2f, %.2f) error %.2f px\n", k,
+                  std::string(vision::to_string(r.status)).c_str(), r.reason, r.seam.uv.x(), r.seam.uv.y(),
+                  sp.pixel.x(), sp.pixel.y(), e);
     if (!r.ok()) continue;
     ++s.detected;
-    const double e = (r.seam.uv - sp.pixel).norm();
     s.sum2 += e * e, s.max = std::max(s.max, e), ++s.n;
     const double emm = (r.seam.xyz - sp.camera).norm();
     s.sum2_mm += emm * emm;
@@ -71,8 +77,6 @@ constexpr int kFrames = 60;
 // Cases that do not meet the targets yet: measured and printed, then
 // skipped with the reason (docs/vision.md lists them). Remove an entry when fixed.
 const char* known_gap(JointType j, Disturbance d) {
-  if (d == Disturbance::clean && (j == JointType::butt || j == JointType::lap))
-    return "the stripe ends rendered by the simulator sit up to 1.2 px from its edge ground truth";
   if (d == Disturbance::welding && j == JointType::v_groove)
     return "59/60 detected (98.3 %): the first frame, without a previous frame for (20), loses the right edge";
   if (d == Disturbance::welding && (j == JointType::butt || j == JointType::lap || j == JointType::multi_pass))

@@ -112,6 +112,7 @@ private:
   void ground_truth_line(GroundTruth& gt) noexcept;
   void geometric_centre(GroundTruth& gt) const noexcept;
   void draw_samples(std::span<const Sample> s, float scale, float dv) noexcept;
+  void draw_run(std::span<const Sample> run, float scale, float dv, const double level[2]) noexcept;
   void draw_column_gauss(int u, double v, double sigma_near, double sigma_far, double peak, bool far_is_down) noexcept;
   void draw_row_gauss(int v, double u, double sigma, double peak) noexcept;
   void draw_disc(const geometry::Vec2& c, double sigma, double peak) noexcept;
