@@ -19,6 +19,7 @@ using geometry::Vec3;
 namespace {
 constexpr int kLevels = 26;  // grey levels of 10 (21): 0..25
 constexpr std::size_t kMaxCandidates = 64;
+constexpr double kChainFraction = 0.1;  // of the longest stripe chain, see chain_filter
 inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -344,6 +345,8 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   neighbour_criterion(cl, sc.neighbour_window, sc.neighbour_max_jump_px);
+  chain_filter(cl, sc.neighbour_max_jump_px, cfg_.features.min_segment_points, kChainFraction);
+  refill_holes(f, cl);
   if (sc.steger) steger_refine(f, cl);
   interpolate_gaps(cl, sc.max_interpolation_gap_px);
   // Point arrays: measured centres for fits; centre and middle line incl. interpolation.
@@ -366,6 +369,43 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   return true;
+}
+
+// A hole in the stripe whose columns' main peak was something brighter (spatter,
+// a glint) that the chain filter rejected: look again in a narrow window on the line
+// between the hole's ends. A real gap (a butt joint's) stays dark there.
+void Pipeline::refill_holes(const ImageView& f, CentreLine& cl) noexcept {
+  constexpr int kMaxHole = 64, kHalfWindow = 5;
+  const auto& sc = cfg_.stripe;
+  int prev = -1;
+  for (int c = cl.first; c <= cl.last; ++c) {
+    if (cl.state[uz(c)] != CentreState::measured) continue;
+    const int hole = c - prev - 1;
+    bool rejected = false;
+    for (int k = prev + 1; prev >= 0 && k < c && !rejected; ++k) rejected = cl.state[uz(k)] == CentreState::rejected;
+    if (prev >= 0 && hole > 0 && hole <= kMaxHole && rejected) {
+      const float va = cl.v[uz(prev)], vb = cl.v[uz(c)];
+      for (int k = prev + 1; k < c; ++k) {
+        const float v = va + (vb - va) * static_cast<float>(k - prev) / static_cast<float>(c - prev);
+        const int lo = std::max(0, static_cast<int>(v) - kHalfWindow), hi = std::min(height_ - 1, static_cast<int>(v) + 1 + kHalfWindow);
+        const int n = hi - lo + 1;
+        gather_column(f, k, lo, hi);
+        const ColumnPeak pk = find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)},
+                                               band_threshold_[uz(k / cfg_.preprocess.band_width)], static_cast<float>(background_),
+                                               static_cast<float>(sc.centroid_level), sc.max_width_px, {taps_, uz(2 * radius_ + 1)},
+                                               radius_, {smooth_.data(), uz(n)});
+        if (!pk.found || std::abs(static_cast<float>(lo) + pk.centre - v) > sc.neighbour_max_jump_px) continue;
+        const auto ki = uz(k);
+        cl.u[ki] = static_cast<float>(k);
+        cl.v[ki] = static_cast<float>(lo) + pk.centre;
+        cl.upper[ki] = static_cast<float>(lo) + pk.upper;
+        cl.lower[ki] = static_cast<float>(lo) + pk.lower;
+        cl.amplitude[ki] = pk.amplitude;
+        cl.state[ki] = CentreState::measured;
+      }
+    }
+    prev = c;
+  }
 }
 
 // Where the stripe is wide (speckle, defocus) or steep, a column cut is a poor

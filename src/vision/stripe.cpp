@@ -38,9 +38,11 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
   int best_start = -1, best_end = -1, start = -1, last_above = -2;
   long area = 0, best_area = 0;
   bool wide = false;
+  // A run cut by the window's first or last row is glare reaching beyond it (an arc
+  // glow's rim in the tracked ROI), not a stripe: the stripe sits inside its window.
   auto close_run = [&] {
     if (start < 0) return;
-    if (last_above - start + 1 > max_width) wide = true;
+    if (last_above - start + 1 > max_width || start == 0 || last_above == n - 1) wide = true;
     else if (area > best_area) best_area = area, best_start = start, best_end = last_above;
   };
   for (int i = 0; i < n; ++i) {
@@ -123,6 +125,39 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
   }
   // A "rejected" mark above is provisional; measured neighbours were compared with it
   // as measured, which keeps the test symmetric.
+}
+
+void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction) noexcept {
+  auto link = [&](int a, int b, float slope) {
+    const float dv = line.v[static_cast<std::size_t>(b)] - line.v[static_cast<std::size_t>(a)];
+    return b - a <= 3 && std::abs(dv - slope * static_cast<float>(b - a)) <= static_cast<float>(max_jump) * static_cast<float>(b - a);
+  };
+  // Pass 1: the longest chain. Pass 2: reject the chains far shorter than it.
+  int longest = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const int keep = std::max(min_points, static_cast<int>(min_fraction * longest));
+    int first = -1, prev = -1, count = 0;
+    float slope = 0;
+    auto close = [&](int end) {
+      if (first < 0) return;
+      if (pass == 0) longest = std::max(longest, count);
+      else if (count < keep)
+        for (int k = first; k <= end; ++k)
+          if (line.state[static_cast<std::size_t>(k)] == CentreState::measured) line.state[static_cast<std::size_t>(k)] = CentreState::rejected;
+    };
+    for (int c = line.first; c <= line.last; ++c) {
+      if (line.state[static_cast<std::size_t>(c)] != CentreState::measured) continue;
+      if (prev >= 0 && link(prev, c, slope)) {
+        slope = 0.5f * slope + 0.5f * (line.v[static_cast<std::size_t>(c)] - line.v[static_cast<std::size_t>(prev)]) / static_cast<float>(c - prev);
+        ++count;
+      } else {
+        close(prev);
+        first = c, count = 1, slope = 0;
+      }
+      prev = c;
+    }
+    close(prev);
+  }
 }
 
 void interpolate_gaps(CentreLine& line, int max_gap) noexcept {

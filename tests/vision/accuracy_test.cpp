@@ -27,8 +27,21 @@ struct Stats {
   double rms_mm() const { return n ? std::sqrt(sum2_mm / n) : NAN; }
 };
 
-Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod method = config::VisionMethod::automatic) {
-  const sim::Scene scene = sim::parse_scene(test::scene_yaml(joint, d), "vision-test.yaml");
+// Is the stripe lit over the joint? Dirt (reflectance 0.1) can darken it there: the
+// brightest ground-truth stripe within 4 columns of each lit feature must reach 40.
+bool lit_over_joint(const sim::GroundTruth& gt) {
+  for (const auto& fp : gt.features) {
+    if (!fp.defined || !fp.on_stripe) continue;
+    float best = 0;
+    for (int u = static_cast<int>(fp.pixel.x()) - 4; u <= static_cast<int>(fp.pixel.x()) + 4; ++u)
+      if (u >= 0 && u < static_cast<int>(gt.centre_intensity.size())) best = std::max(best, gt.centre_intensity[static_cast<std::size_t>(u)]);
+    if (best < 40) return false;
+  }
+  return true;
+}
+
+Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int frames,
+                config::VisionMethod method = config::VisionMethod::automatic) {
   sim::Renderer renderer(scene);
   sim::GroundTruth gt = renderer.make_ground_truth();
   config::VisionConfig vc;
@@ -48,7 +61,7 @@ Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod metho
     const auto& sp = gt.seam_point;
     // The seam point itself may be unlit (a gap, a hidden corner, the centre foot): the frame counts as
     // "stripe visible" when the renderer drew the stripe over the joint.
-    const bool visible = sp.defined && sp.in_image;
+    const bool visible = sp.defined && sp.in_image && lit_over_joint(gt);
     if (!visible) {
       s.false_features += r.ok();
       continue;
@@ -66,23 +79,17 @@ Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod metho
     s.sum2_mm += emm * emm;
   }
   std::printf("| %-10s | %-22s | %-17s | %4d | %4d | %5.1f %% | %6.3f | %6.3f | %7.4f |\n",
-              std::string(config::to_string(joint)).c_str(), test::to_string(d),
+              std::string(config::to_string(joint)).c_str(), label,
               std::string(config::to_string(method)).c_str(), s.frames, s.visible,
               s.visible ? 100.0 * s.detected / s.visible : 0.0, s.rms(), s.max, s.rms_mm());
   return s;
 }
 
-constexpr int kFrames = 60;
-
-// Cases that do not meet the targets yet: measured and printed, then
-// skipped with the reason (docs/vision.md lists them). Remove an entry when fixed.
-const char* known_gap(JointType j, Disturbance d) {
-  if (d == Disturbance::welding && j == JointType::v_groove)
-    return "59/60 detected (98.3 %): the first frame, without a previous frame for (20), loses the right edge";
-  if (d == Disturbance::welding && (j == JointType::butt || j == JointType::lap || j == JointType::multi_pass))
-    return "spatter and arc glow break the stripe into pieces that the break/groove logic misreads";
-  return nullptr;
+Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod method = config::VisionMethod::automatic) {
+  return run_scene(sim::parse_scene(test::scene_yaml(joint, d), "vision-test.yaml"), joint, test::to_string(d), frames, method);
 }
+
+constexpr int kFrames = 60;
 
 }  // namespace
 
@@ -90,7 +97,6 @@ class Accuracy : public ::testing::TestWithParam<JointType> {};
 
 TEST_P(Accuracy, CleanFrames) {
   const Stats s = run(GetParam(), Disturbance::clean, kFrames);
-  if (const char* gap = known_gap(GetParam(), Disturbance::clean)) GTEST_SKIP() << "known gap: " << gap;
   ASSERT_GT(s.visible, kFrames / 2);
   EXPECT_GE(s.detected, 0.99 * s.visible);
   EXPECT_LE(s.rms(), 0.3);
@@ -101,7 +107,6 @@ TEST_P(Accuracy, CleanFrames) {
 
 TEST_P(Accuracy, ArcSpatterReflections) {
   const Stats s = run(GetParam(), Disturbance::welding, kFrames);
-  if (const char* gap = known_gap(GetParam(), Disturbance::welding)) GTEST_SKIP() << "known gap: " << gap;
   ASSERT_GT(s.visible, kFrames / 2);
   EXPECT_GE(s.detected, 0.99 * s.visible);
   EXPECT_LE(s.rms(), 1.0);
@@ -116,6 +121,17 @@ INSTANTIATE_TEST_SUITE_P(Joints, Accuracy,
                            for (auto& ch : n) ch = ch == '-' ? '_' : ch;
                            return n;
                          });
+
+// The simulator's welding scene: arc, spatter, reflections, and also smoke, dirt,
+// speckle, a background gradient and shot noise, over 200 frames.
+TEST(Accuracy, VGrooveWeldingScene) {
+  const sim::Scene scene = sim::load_scene(SEAMTRACK_SOURCE_DIR "/config/scenes/v_groove_welding.yaml");
+  const Stats s = run_scene(scene, JointType::v_groove, "v_groove_welding.yaml", 200);
+  ASSERT_GT(s.visible, 150);
+  EXPECT_GE(s.detected, 0.99 * s.visible);
+  EXPECT_LE(s.rms(), 1.0);
+  EXPECT_EQ(s.false_features, 0);
+}
 
 TEST(Accuracy, GeometricCentreOnAVGroove) {
   const Stats s = run(JointType::v_groove, Disturbance::clean, kFrames, config::VisionMethod::geometric_centre);

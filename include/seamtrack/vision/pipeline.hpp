@@ -54,6 +54,7 @@ private:
   bool preprocess(const ImageView& f, bool use_roi, FrameResult& out) noexcept;
   bool extract_centre(const ImageView& f, bool use_roi, FrameResult& out) noexcept;
   void steger_refine(const ImageView& f, CentreLine& cl) const noexcept;
+  void refill_holes(const ImageView& f, CentreLine& cl) noexcept;
   bool features(const ImageView& f, VisionMethod method, FrameResult& out) noexcept;
   bool main_line(std::size_t n, const double* x, const double* y, Line2& line) noexcept;
   bool second_difference_corners(FrameResult& out) noexcept;
