@@ -112,31 +112,38 @@ HoughLine hough_main_line(std::span<const double> x, std::span<const double> y, 
   HoughLine best;
   const std::size_t cells = static_cast<std::size_t>(steps) * static_cast<std::size_t>(q_bins);
   if (accumulator.size() < cells || steps < 2) return best;
-  std::fill(accumulator.begin(), accumulator.begin() + static_cast<std::ptrdiff_t>(cells), 0);
   const double dp = 2 * slope_max / (steps - 1);
   const double inv_bin = 1.0 / bin_px;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    // q(s) = y - p(s) x is linear in s: step it instead of recomputing.
-    double q = (y[k] + slope_max * x[k] - q_min) * inv_bin;
-    const double dq = -dp * x[k] * inv_bin;
-    std::int32_t* row = accumulator.data();
-    for (int s = 0; s < steps; ++s, q += dq, row += q_bins) {
-      const int qi = static_cast<int>(q + 1.0) - 1;  // floor for q > -1
-      if (qi >= 0 && qi < q_bins) ++row[qi];
-    }
-  }
-  // Votes in a bin and its upper neighbour: a line on a bin edge is not split.
-  for (int s = 0; s < steps; ++s) {
-    const std::int32_t* row = accumulator.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(q_bins);
-    for (int qi = 0; qi + 1 < q_bins; ++qi) {
-      const int v = row[qi] + row[qi + 1];
-      if (v > best.votes) {
-        best.votes = v;
-        best.p = -slope_max + s * dp;
-        best.q = q_min + (qi + 1) * bin_px;
+  // The best pair (votes in a bin and its upper neighbour: a line on a bin edge is
+  // not split) is tracked while voting, ties to the lowest (s, qi) as a scan would;
+  // a second pass over the same cells clears them (cheaper than the whole accumulator).
+  int best_s = 0, best_qi = 0;
+  auto consider = [&](const std::int32_t* row, int s, int qi) {
+    if (qi < 0 || qi + 1 >= q_bins) return;
+    const int v = row[qi] + row[qi + 1];
+    if (v > best.votes || (v == best.votes && (s < best_s || (s == best_s && qi < best_qi))))
+      best.votes = v, best_s = s, best_qi = qi;
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      // q(s) = y - p(s) x is linear in s: step it instead of recomputing.
+      double q = (y[k] + slope_max * x[k] - q_min) * inv_bin;
+      const double dq = -dp * x[k] * inv_bin;
+      std::int32_t* row = accumulator.data();
+      for (int s = 0; s < steps; ++s, q += dq, row += q_bins) {
+        const int qi = static_cast<int>(q + 1.0) - 1;  // floor for q > -1
+        if (qi < 0 || qi >= q_bins) continue;
+        if (pass == 1) {
+          row[qi] = 0;
+          continue;
+        }
+        ++row[qi];
+        consider(row, s, qi - 1);
+        consider(row, s, qi);
       }
     }
   }
+  if (best.votes > 0) best.p = -slope_max + best_s * dp, best.q = q_min + (best_qi + 1) * bin_px;
   return best;
 }
 

@@ -225,7 +225,7 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
     // Row intensity for (31), as narrow-peak excess over the pixels `step` rows
     // above and below: the stripe counts, broad arc glow and background do not.
     std::int32_t peak_sum = 0;
-    if (r - step >= y0 && r + step <= y1) {
+    if (!use_roi && pc.seam_area && r - step >= y0 && r + step <= y1) {  // the ROI is tighter than (31)
       const std::uint8_t* up = cur - uz(step) * f.stride;
       const std::uint8_t* dn = cur + uz(step) * f.stride;
       for (int c = gx0; c <= x1; c += step) peak_sum += std::max(0, cur[c] - std::max(up[c], dn[c]));
@@ -252,7 +252,7 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   }
   box_x0_ = std::max(x0, hx0 - step), box_x1_ = std::min(x1, hx1 + step);
   box_y0_ = std::max(y0, hy0 - pc.margin_px), box_y1_ = std::min(y1, hy1 + pc.margin_px);
-  if (pc.seam_area) {
+  if (pc.seam_area && !use_roi) {
     // (31): the main peak of row intensity is near the stripe's main vector.
     int yp = y0;
     double best = -1;
@@ -275,20 +275,27 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   const int sx0 = box_x0_ + (off - box_x0_ % sample + sample) % sample;
   // Locals, not members, in the loop: the histogram stores would otherwise force
   // the bounds to be reloaded on every pixel.
+  // With the ROI, each band only over the rows its columns search.
   const int bx1 = box_x1_;
   std::int32_t* hist = histogram_.data();
-  for (int r = box_y0_; r <= box_y1_; ++r) {
-    const std::uint8_t* cur = f.data + uz(r) * f.stride;
-    const std::uint8_t* pv = prev_row(r);
-    for (int band = b0; band <= b1; ++band) {
-      std::int32_t* hb = hist + band * kLevels;
-      int c = std::max(sx0, band * bw);
-      c += (sx0 - c % sample + sample) % sample;  // on the sampling grid
-      const int ce = std::min(bx1, band * bw + bw - 1);
+  for (int band = b0; band <= b1; ++band) {
+    std::int32_t* hb = hist + band * kLevels;
+    int c0 = std::max(sx0, band * bw);
+    c0 += (sx0 - c0 % sample + sample) % sample;  // on the sampling grid
+    const int ce = std::min(bx1, band * bw + bw - 1);
+    int r0 = box_y0_, r1 = box_y1_;
+    if (use_roi) {
+      int lo = height_, hi = -1;
+      for (int c = std::max(box_x0_, band * bw); c <= ce; ++c) lo = std::min(lo, roi_lo_[uz(c)]), hi = std::max(hi, roi_hi_[uz(c)]);
+      r0 = std::max(r0, lo), r1 = std::min(r1, hi);
+    }
+    for (int r = r0; r <= r1; ++r) {
+      const std::uint8_t* cur = f.data + uz(r) * f.stride;
+      const std::uint8_t* pv = prev_row(r);
       if (pv)
-        for (; c <= ce; c += sample) ++hb[std::min(cur[c], pv[c]) / 10];
+        for (int c = c0; c <= ce; c += sample) ++hb[std::min(cur[c], pv[c]) / 10];
       else
-        for (; c <= ce; c += sample) ++hb[cur[c] / 10];
+        for (int c = c0; c <= ce; c += sample) ++hb[cur[c] / 10];
     }
   }
   for (int b = b0; b <= b1; ++b) {
@@ -435,7 +442,7 @@ void Pipeline::steger_refine(const ImageView& f, CentreLine& cl) const noexcept 
 bool Pipeline::main_line(std::size_t n, const double* x, const double* y, Line2& line) noexcept {
   const auto& fc = cfg_.features;
   const Hotelling h = hotelling({x, n}, {y, n});
-  const std::size_t stride = std::max<std::size_t>(1, n / 256);  // Hough cost bound
+  const std::size_t stride = (n + 127) / 128;  // Hough cost bound: at most 128 points
   std::size_t m = 0;
   double xmax = 0, ymin = 0, ymax = 0;
   for (std::size_t i = 0; i < n; i += stride, ++m) {

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace seamtrack::vision {
 
@@ -63,19 +67,41 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
   }
   out.width = best_end - best_start + 1;
   // Smooth only around the main peak (and a little beyond, for the centroid's tails).
-  const int pad = radius + 3;
+  const int pad = 4;
   const int lo = std::max(0, best_start - pad), hi = std::min(n - 1, best_end + pad);
   float* s = scratch.data();
   const float* tp = taps.data() + radius;
+  // The rows within the radius of the window's ends clamp.
+  const int ilo = std::max(lo, radius), ihi = std::min(hi, n - 1 - radius);
   for (int i = lo; i <= hi; ++i) {
-    float acc = 0;
-    if (i - radius >= 0 && i + radius < n) {
-      const std::uint8_t* m = measure.data() + i;
-      for (int k = -radius; k <= radius; ++k) acc += tp[k] * m[k];
-    } else {
-      for (int k = -radius; k <= radius; ++k) acc += tp[k] * measure[static_cast<std::size_t>(std::clamp(i + k, 0, n - 1))];
+    if (i >= ilo && i <= ihi) {
+      i = ihi;
+      continue;
     }
+    float acc = 0;
+    for (int k = -radius; k <= radius; ++k) acc += tp[k] * measure[static_cast<std::size_t>(std::clamp(i + k, 0, n - 1))];
     s[i] = acc;
+  }
+  int ri = ilo;
+#if defined(__SSE2__)
+  // Four rows at once (SSE2, no FMA: each lane sums exactly like the scalar loop).
+  const __m128i zero = _mm_setzero_si128();
+  for (; ri + 3 <= ihi; ri += 4) {
+    __m128 acc = _mm_setzero_ps();
+    for (int k = -radius; k <= radius; ++k) {
+      std::int32_t four;
+      std::memcpy(&four, measure.data() + ri + k, 4);
+      const __m128i px = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(four), zero), zero);
+      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(tp[k]), _mm_cvtepi32_ps(px)));
+    }
+    _mm_storeu_ps(s + ri, acc);
+  }
+#endif
+  for (; ri <= ihi; ++ri) {
+    float acc = 0;
+    const std::uint8_t* m = measure.data() + ri;
+    for (int k = -radius; k <= radius; ++k) acc += tp[k] * m[k];
+    s[ri] = acc;
   }
   int peak = best_start;
   for (int i = std::max(lo, best_start - 2); i <= std::min(hi, best_end + 2); ++i)
@@ -115,12 +141,10 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
         near[m++] = line.v[ki];
     }
     if (m < 2) continue;  // an isolated point: nothing to compare with (the segment checks handle it)
-    std::nth_element(near, near + m / 2, near + m);
-    float med = near[m / 2];
-    if (m % 2 == 0) {
-      const float lower = *std::max_element(near, near + m / 2);
-      med = 0.5f * (med + lower);
-    }
+    // Insertion sort: a handful of values (cheaper than nth_element here).
+    for (int a = 1; a < m; ++a)
+      for (int b = a; b > 0 && near[b - 1] > near[b]; --b) std::swap(near[b - 1], near[b]);
+    const float med = m % 2 ? near[m / 2] : 0.5f * (near[m / 2] + near[m / 2 - 1]);
     if (std::abs(line.v[ci] - med) > max_jump) line.state[ci] = CentreState::rejected;
   }
   // A "rejected" mark above is provisional; measured neighbours were compared with it
@@ -128,9 +152,14 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
 }
 
 void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction) noexcept {
+  // A steep or wide stripe's column cut is long and its centre jitters with speckle:
+  // half the cut's width is allowed on top.
   auto link = [&](int a, int b, float slope) {
-    const float dv = line.v[static_cast<std::size_t>(b)] - line.v[static_cast<std::size_t>(a)];
-    return b - a <= 3 && std::abs(dv - slope * static_cast<float>(b - a)) <= static_cast<float>(max_jump) * static_cast<float>(b - a);
+    const auto ai = static_cast<std::size_t>(a), bi = static_cast<std::size_t>(b);
+    const float dv = line.v[bi] - line.v[ai];
+    const float cut = std::max(line.lower[ai] - line.upper[ai], line.lower[bi] - line.upper[bi]);
+    return b - a <= 3 && std::abs(dv - slope * static_cast<float>(b - a)) <=
+                             static_cast<float>(max_jump) * static_cast<float>(b - a) + 0.5f * cut;
   };
   // Pass 1: the longest chain. Pass 2: reject the chains far shorter than it.
   int longest = 0;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,4 +65,10 @@ TEST(Hough, MainLineHasTheMostPoints) {
   EXPECT_NEAR(h.p, 0.1, 1e-9);
   EXPECT_NEAR(h.q, 3, 1.0);
   EXPECT_GE(h.votes, 140);
+  // The accumulator is left cleared, so the next call sees only its own votes.
+  EXPECT_TRUE(std::all_of(acc.begin(), acc.end(), [](std::int32_t v) { return v == 0; }));
+  const auto again = hough_main_line(x, y, 0.5, 41, 1.0, -50 - 0.5 * 100, bins, acc);
+  EXPECT_EQ(again.votes, h.votes);
+  EXPECT_EQ(again.p, h.p);
+  EXPECT_EQ(again.q, h.q);
 }

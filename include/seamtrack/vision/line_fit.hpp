@@ -43,7 +43,8 @@ double angle_between(const Line2& a, const Line2& b) noexcept;
 
 // Hough transform of (28) over y = p x + q: p in [-slope_max, slope_max] in `steps`
 // values, q in bins of bin_px. accumulator must hold steps * q_bins counters, where
-// q_bins = hough_q_bins(...). Returns the (p, q) with the most votes and its count.
+// q_bins = hough_q_bins(...), all zero: it is left all zero. Returns the (p, q) with
+// the most votes and its count.
 struct HoughLine {
   double p = 0, q = 0;
   int votes = 0;

@@ -37,7 +37,7 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
 void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept;
 
 // Links measured points column to column (at most 2 columns missing, v within
-// max_jump per column of the chain's running slope) and rejects the chains shorter
+// max_jump per column of the chain's running slope, plus half the column cut) and rejects the chains shorter
 // than max(min_points, min_fraction x the longest): spatter streaks, glints, the
 // rim of arc glow, against the long pieces of the stripe.
 void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction) noexcept;
