@@ -16,3 +16,6 @@ vision:
   preprocess: {temporal_min: false, seam_area: false, t1: 30}
   roi: {enabled: false}
   gating: {enabled: false}
+  # Twice the simulator's image size and 5-17 px wide speckled stripes: the second
+  # difference over twice the arm (6 px would follow the speckle).
+  features: {d2_step_px: 12}

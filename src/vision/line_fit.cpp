@@ -115,14 +115,12 @@ HoughLine hough_main_line(std::span<const double> x, std::span<const double> y, 
   const double dp = 2 * slope_max / (steps - 1);
   const double inv_bin = 1.0 / bin_px;
   // The best pair (votes in a bin and its upper neighbour: a line on a bin edge is
-  // not split) is tracked while voting, ties to the lowest (s, qi) as a scan would;
-  // a second pass over the same cells clears them (cheaper than the whole accumulator).
+  // not split) is tracked while voting (the first to reach the most votes); a second
+  // pass over the same cells clears them (cheaper than the whole accumulator).
   int best_s = 0, best_qi = 0;
   auto consider = [&](const std::int32_t* row, int s, int qi) {
-    if (qi < 0 || qi + 1 >= q_bins) return;
     const int v = row[qi] + row[qi + 1];
-    if (v > best.votes || (v == best.votes && (s < best_s || (s == best_s && qi < best_qi))))
-      best.votes = v, best_s = s, best_qi = qi;
+    if (v > best.votes) best.votes = v, best_s = s, best_qi = qi;
   };
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t k = 0; k < x.size(); ++k) {
@@ -138,8 +136,8 @@ HoughLine hough_main_line(std::span<const double> x, std::span<const double> y, 
           continue;
         }
         ++row[qi];
-        consider(row, s, qi - 1);
-        consider(row, s, qi);
+        if (qi > 0) consider(row, s, qi - 1);
+        if (qi + 1 < q_bins) consider(row, s, qi);
       }
     }
   }
