@@ -329,21 +329,7 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     int lo = box_y0_, hi = box_y1_;
     if (use_roi) lo = std::max(lo, roi_lo_[uz(c)]), hi = std::min(hi, roi_hi_[uz(c)]);
     if (hi - lo < 2) continue;
-    const int n = hi - lo + 1;
-    gather_column(f, c, lo, hi);
-    const ColumnPeak pk =
-        find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)}, band_threshold_[uz(c / cfg_.preprocess.band_width)],
-                         static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
-                         {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
-    if (!pk.found) continue;
-    const auto ci = uz(c);
-    cl.u[ci] = static_cast<float>(c);
-    cl.v[ci] = static_cast<float>(lo) + pk.centre;
-    cl.upper[ci] = static_cast<float>(lo) + pk.upper;
-    cl.lower[ci] = static_cast<float>(lo) + pk.lower;
-    cl.amplitude[ci] = pk.amplitude;
-    cl.state[ci] = CentreState::measured;
-    ++measured;
+    measured += measure_column(f, c, lo, hi, -1, cl);
   }
   const int need = std::max(sc.min_valid_columns,
                             static_cast<int>(sc.min_valid_fraction * (box_x1_ - box_x0_ + 1)));
@@ -378,12 +364,32 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
   return true;
 }
 
+// The main peak of column `col` in rows [lo, hi] into the centre line; with
+// near >= 0 only when its centre is within neighbour_max_jump_px of row `near`.
+bool Pipeline::measure_column(const ImageView& f, int col, int lo, int hi, float near, CentreLine& cl) noexcept {
+  const auto& sc = cfg_.stripe;
+  const int n = hi - lo + 1;
+  gather_column(f, col, lo, hi);
+  const ColumnPeak pk =
+      find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)}, band_threshold_[uz(col / cfg_.preprocess.band_width)],
+                       static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
+                       {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
+  if (!pk.found || (near >= 0 && std::abs(static_cast<float>(lo) + pk.centre - near) > sc.neighbour_max_jump_px)) return false;
+  const auto ci = uz(col);
+  cl.u[ci] = static_cast<float>(col);
+  cl.v[ci] = static_cast<float>(lo) + pk.centre;
+  cl.upper[ci] = static_cast<float>(lo) + pk.upper;
+  cl.lower[ci] = static_cast<float>(lo) + pk.lower;
+  cl.amplitude[ci] = pk.amplitude;
+  cl.state[ci] = CentreState::measured;
+  return true;
+}
+
 // A hole in the stripe whose columns' main peak was something brighter (spatter,
 // a glint) that the chain filter rejected: look again in a narrow window on the line
 // between the hole's ends. A real gap (a butt joint's) stays dark there.
 void Pipeline::refill_holes(const ImageView& f, CentreLine& cl) noexcept {
   constexpr int kMaxHole = 64, kHalfWindow = 5;
-  const auto& sc = cfg_.stripe;
   int prev = -1;
   for (int c = cl.first; c <= cl.last; ++c) {
     if (cl.state[uz(c)] != CentreState::measured) continue;
@@ -395,20 +401,7 @@ void Pipeline::refill_holes(const ImageView& f, CentreLine& cl) noexcept {
       for (int k = prev + 1; k < c; ++k) {
         const float v = va + (vb - va) * static_cast<float>(k - prev) / static_cast<float>(c - prev);
         const int lo = std::max(0, static_cast<int>(v) - kHalfWindow), hi = std::min(height_ - 1, static_cast<int>(v) + 1 + kHalfWindow);
-        const int n = hi - lo + 1;
-        gather_column(f, k, lo, hi);
-        const ColumnPeak pk = find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)},
-                                               band_threshold_[uz(k / cfg_.preprocess.band_width)], static_cast<float>(background_),
-                                               static_cast<float>(sc.centroid_level), sc.max_width_px, {taps_, uz(2 * radius_ + 1)},
-                                               radius_, {smooth_.data(), uz(n)});
-        if (!pk.found || std::abs(static_cast<float>(lo) + pk.centre - v) > sc.neighbour_max_jump_px) continue;
-        const auto ki = uz(k);
-        cl.u[ki] = static_cast<float>(k);
-        cl.v[ki] = static_cast<float>(lo) + pk.centre;
-        cl.upper[ki] = static_cast<float>(lo) + pk.upper;
-        cl.lower[ki] = static_cast<float>(lo) + pk.lower;
-        cl.amplitude[ki] = pk.amplitude;
-        cl.state[ki] = CentreState::measured;
+        measure_column(f, k, lo, hi, v, cl);
       }
     }
     prev = c;

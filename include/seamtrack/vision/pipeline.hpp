@@ -55,6 +55,7 @@ private:
   bool extract_centre(const ImageView& f, bool use_roi, FrameResult& out) noexcept;
   void steger_refine(const ImageView& f, CentreLine& cl) const noexcept;
   void refill_holes(const ImageView& f, CentreLine& cl) noexcept;
+  bool measure_column(const ImageView& f, int col, int lo, int hi, float near, CentreLine& cl) noexcept;
   bool features(const ImageView& f, VisionMethod method, FrameResult& out) noexcept;
   bool main_line(std::size_t n, const double* x, const double* y, Line2& line) noexcept;
   bool second_difference_corners(FrameResult& out) noexcept;
