@@ -19,6 +19,7 @@ using geometry::Vec3;
 namespace {
 constexpr int kLevels = 26;  // grey levels of 10 (21): 0..25
 constexpr std::size_t kMaxCandidates = 64;
+constexpr double kChainFraction = 0.1;  // of the longest stripe chain, see chain_filter
 inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -224,7 +225,7 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
     // Row intensity for (31), as narrow-peak excess over the pixels `step` rows
     // above and below: the stripe counts, broad arc glow and background do not.
     std::int32_t peak_sum = 0;
-    if (r - step >= y0 && r + step <= y1) {
+    if (!use_roi && pc.seam_area && r - step >= y0 && r + step <= y1) {  // the ROI is tighter than (31)
       const std::uint8_t* up = cur - uz(step) * f.stride;
       const std::uint8_t* dn = cur + uz(step) * f.stride;
       for (int c = gx0; c <= x1; c += step) peak_sum += std::max(0, cur[c] - std::max(up[c], dn[c]));
@@ -251,7 +252,7 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   }
   box_x0_ = std::max(x0, hx0 - step), box_x1_ = std::min(x1, hx1 + step);
   box_y0_ = std::max(y0, hy0 - pc.margin_px), box_y1_ = std::min(y1, hy1 + pc.margin_px);
-  if (pc.seam_area) {
+  if (pc.seam_area && !use_roi) {
     // (31): the main peak of row intensity is near the stripe's main vector.
     int yp = y0;
     double best = -1;
@@ -274,20 +275,27 @@ bool Pipeline::preprocess(const ImageView& f, bool use_roi, FrameResult& out) no
   const int sx0 = box_x0_ + (off - box_x0_ % sample + sample) % sample;
   // Locals, not members, in the loop: the histogram stores would otherwise force
   // the bounds to be reloaded on every pixel.
+  // With the ROI, each band only over the rows its columns search.
   const int bx1 = box_x1_;
   std::int32_t* hist = histogram_.data();
-  for (int r = box_y0_; r <= box_y1_; ++r) {
-    const std::uint8_t* cur = f.data + uz(r) * f.stride;
-    const std::uint8_t* pv = prev_row(r);
-    for (int band = b0; band <= b1; ++band) {
-      std::int32_t* hb = hist + band * kLevels;
-      int c = std::max(sx0, band * bw);
-      c += (sx0 - c % sample + sample) % sample;  // on the sampling grid
-      const int ce = std::min(bx1, band * bw + bw - 1);
+  for (int band = b0; band <= b1; ++band) {
+    std::int32_t* hb = hist + band * kLevels;
+    int c0 = std::max(sx0, band * bw);
+    c0 += (sx0 - c0 % sample + sample) % sample;  // on the sampling grid
+    const int ce = std::min(bx1, band * bw + bw - 1);
+    int r0 = box_y0_, r1 = box_y1_;
+    if (use_roi) {
+      int lo = height_, hi = -1;
+      for (int c = std::max(box_x0_, band * bw); c <= ce; ++c) lo = std::min(lo, roi_lo_[uz(c)]), hi = std::max(hi, roi_hi_[uz(c)]);
+      r0 = std::max(r0, lo), r1 = std::min(r1, hi);
+    }
+    for (int r = r0; r <= r1; ++r) {
+      const std::uint8_t* cur = f.data + uz(r) * f.stride;
+      const std::uint8_t* pv = prev_row(r);
       if (pv)
-        for (; c <= ce; c += sample) ++hb[std::min(cur[c], pv[c]) / 10];
+        for (int c = c0; c <= ce; c += sample) ++hb[std::min(cur[c], pv[c]) / 10];
       else
-        for (; c <= ce; c += sample) ++hb[cur[c] / 10];
+        for (int c = c0; c <= ce; c += sample) ++hb[cur[c] / 10];
     }
   }
   for (int b = b0; b <= b1; ++b) {
@@ -321,21 +329,7 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     int lo = box_y0_, hi = box_y1_;
     if (use_roi) lo = std::max(lo, roi_lo_[uz(c)]), hi = std::min(hi, roi_hi_[uz(c)]);
     if (hi - lo < 2) continue;
-    const int n = hi - lo + 1;
-    gather_column(f, c, lo, hi);
-    const ColumnPeak pk =
-        find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)}, band_threshold_[uz(c / cfg_.preprocess.band_width)],
-                         static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
-                         {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
-    if (!pk.found) continue;
-    const auto ci = uz(c);
-    cl.u[ci] = static_cast<float>(c);
-    cl.v[ci] = static_cast<float>(lo) + pk.centre;
-    cl.upper[ci] = static_cast<float>(lo) + pk.upper;
-    cl.lower[ci] = static_cast<float>(lo) + pk.lower;
-    cl.amplitude[ci] = pk.amplitude;
-    cl.state[ci] = CentreState::measured;
-    ++measured;
+    measured += measure_column(f, c, lo, hi, -1, cl);
   }
   const int need = std::max(sc.min_valid_columns,
                             static_cast<int>(sc.min_valid_fraction * (box_x1_ - box_x0_ + 1)));
@@ -344,6 +338,8 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   neighbour_criterion(cl, sc.neighbour_window, sc.neighbour_max_jump_px);
+  chain_filter(cl, sc.neighbour_max_jump_px, cfg_.features.min_segment_points, kChainFraction);
+  refill_holes(f, cl);
   if (sc.steger) steger_refine(f, cl);
   interpolate_gaps(cl, sc.max_interpolation_gap_px);
   // Point arrays: measured centres for fits; centre and middle line incl. interpolation.
@@ -366,6 +362,50 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   return true;
+}
+
+// The main peak of column `col` in rows [lo, hi] into the centre line; with
+// near >= 0 only when its centre is within neighbour_max_jump_px of row `near`.
+bool Pipeline::measure_column(const ImageView& f, int col, int lo, int hi, float near, CentreLine& cl) noexcept {
+  const auto& sc = cfg_.stripe;
+  const int n = hi - lo + 1;
+  gather_column(f, col, lo, hi);
+  const ColumnPeak pk =
+      find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)}, band_threshold_[uz(col / cfg_.preprocess.band_width)],
+                       static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
+                       {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
+  if (!pk.found || (near >= 0 && std::abs(static_cast<float>(lo) + pk.centre - near) > sc.neighbour_max_jump_px)) return false;
+  const auto ci = uz(col);
+  cl.u[ci] = static_cast<float>(col);
+  cl.v[ci] = static_cast<float>(lo) + pk.centre;
+  cl.upper[ci] = static_cast<float>(lo) + pk.upper;
+  cl.lower[ci] = static_cast<float>(lo) + pk.lower;
+  cl.amplitude[ci] = pk.amplitude;
+  cl.state[ci] = CentreState::measured;
+  return true;
+}
+
+// A hole in the stripe whose columns' main peak was something brighter (spatter,
+// a glint) that the chain filter rejected: look again in a narrow window on the line
+// between the hole's ends. A real gap (a butt joint's) stays dark there.
+void Pipeline::refill_holes(const ImageView& f, CentreLine& cl) noexcept {
+  constexpr int kMaxHole = 64, kHalfWindow = 5;
+  int prev = -1;
+  for (int c = cl.first; c <= cl.last; ++c) {
+    if (cl.state[uz(c)] != CentreState::measured) continue;
+    const int hole = c - prev - 1;
+    bool rejected = false;
+    for (int k = prev + 1; prev >= 0 && k < c && !rejected; ++k) rejected = cl.state[uz(k)] == CentreState::rejected;
+    if (prev >= 0 && hole > 0 && hole <= kMaxHole && rejected) {
+      const float va = cl.v[uz(prev)], vb = cl.v[uz(c)];
+      for (int k = prev + 1; k < c; ++k) {
+        const float v = va + (vb - va) * static_cast<float>(k - prev) / static_cast<float>(c - prev);
+        const int lo = std::max(0, static_cast<int>(v) - kHalfWindow), hi = std::min(height_ - 1, static_cast<int>(v) + 1 + kHalfWindow);
+        measure_column(f, k, lo, hi, v, cl);
+      }
+    }
+    prev = c;
+  }
 }
 
 // Where the stripe is wide (speckle, defocus) or steep, a column cut is a poor
@@ -395,7 +435,7 @@ void Pipeline::steger_refine(const ImageView& f, CentreLine& cl) const noexcept 
 bool Pipeline::main_line(std::size_t n, const double* x, const double* y, Line2& line) noexcept {
   const auto& fc = cfg_.features;
   const Hotelling h = hotelling({x, n}, {y, n});
-  const std::size_t stride = std::max<std::size_t>(1, n / 256);  // Hough cost bound
+  const std::size_t stride = (n + 127) / 128;  // Hough cost bound: at most 128 points
   std::size_t m = 0;
   double xmax = 0, ymin = 0, ymax = 0;
   for (std::size_t i = 0; i < n; i += stride, ++m) {
