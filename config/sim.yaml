@@ -1,5 +1,8 @@
-# seamtrack simulation configuration: the default sensor, a simulated camera
-# and the up6-sim controller emulator. Keys: docs/config.md.
+# seamtrack simulation configuration: the default closed-loop weld. The chapter's
+# sensor, the stripe simulator rendering from the robot's pose, and the up6-sim
+# controller emulator started by seamd over UDP. Run one weld with
+#   seamd --config config/sim.yaml --report out/weld/report.json
+# (docs/weld.md). Keys: docs/config.md.
 
 sensor:
   image: {width: 768, height: 576}
@@ -16,6 +19,37 @@ sensor:
     - [-0.0299,  0.7903, -0.6120, -87.5896]
     - [ 0.9911, -0.0562, -0.1210,  39.1279]
     - [ 0,       0,       0,        1     ]
+
+capture:
+  source: sim
+  fps: 25
+  timeout_ms: 500
+  sim: {scene: scenes/weld_v_groove.yaml, pose: robot}
+
+robot:
+  transport: udp          # udp, tcp, serial or can: seamd starts up6-sim with the matching listener
+  udp: {address: 127.0.0.1:10040}   # replaced by the spawned emulator's port
+
+control:
+  mode: image_space
+  speed_mm_s: 10
+  # The torch tip in the end-effector frame: with the chapter's eTc and laser plane
+  # the stripe crosses the image centre 254 mm from the end-effector origin; the
+  # torch sits at the groove root (8 mm below the surface there), 25 mm behind the
+  # stripe along the seam.
+  torch_tcp: [-120.47, -199.95, 2.71]
+  # The seam direction in the end-effector frame at the nominal pose (the laser
+  # plane's normal, away from the camera): the fit's first guess.
+  travel_direction: [-0.1475, -0.9851, 0.0886]
+
+weld:
+  emulator: spawn
+  length_mm: 60
+  approach_mm: 5
+  max_torch_error_mm: 0.3
+  max_torch_rms_mm: 0.1
+
+rt: {enforce: false, lock_memory: false}
 
 log:
   level: info        # trace, debug, info, warn, error, critical, off

@@ -29,7 +29,7 @@ Config parse_config(const Node& root) {
   Config c;
   c.source = root.file();
   if (root.is_null()) return c;  // an empty file: every default
-  root.expect_map().allow_only({"sensor", "log", "capture", "vision", "robot", "control", "rt", "status"});
+  root.expect_map().allow_only({"sensor", "log", "capture", "vision", "robot", "control", "rt", "status", "weld"});
   if (auto n = root.find("sensor")) c.sensor = parse_sensor(*n, c.notes);
   else c.notes.push_back(c.source + ": no sensor section; using the chapter's §6.3 sensor");
   if (auto n = root.find("log")) c.log = parse_log(*n);
@@ -40,6 +40,7 @@ Config parse_config(const Node& root) {
   if (auto n = root.find("control")) c.control = parse_control(*n);
   if (auto n = root.find("rt")) c.rt = parse_rt(*n);
   if (auto n = root.find("status")) c.status = parse_status(*n);
+  if (auto n = root.find("weld")) c.weld = parse_weld(*n);
   return c;
 }
 

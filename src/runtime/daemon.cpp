@@ -40,7 +40,10 @@ void Daemon::start() {
   // Everything that allocates happens here, before any real-time thread runs.
   source_ = capture::make_frame_source(config_.capture);
   // Closed loop: the simulator renders from the pose the robot-I/O thread reads.
-  if (auto* sim = dynamic_cast<capture::SimSource*>(source_.get())) sim->attach_pose(&pose_cell_);
+  if (auto* sim = dynamic_cast<capture::SimSource*>(source_.get())) {
+    sim->attach_pose(&pose_cell_);
+    sim_source_ = sim;
+  }
   pipeline_ = std::make_unique<vision::Pipeline>(config_.vision, config_.sensor);
   result_ = pipeline_->make_result();
 
@@ -243,7 +246,10 @@ void Daemon::servo_loop() noexcept {
     if (!ring_.pop_latest(d)) continue;
     if (last_wake_ns_ != 0) servo_period_hist_.record(now - last_wake_ns_);
     last_wake_ns_ = now;
-    servo_frame(d, now);
+    FrameRecord rec;
+    begin_record(d, rec);
+    servo_frame(d, now, rec);
+    end_record(d, rec);
     ring_.give_back(d.buffer);
   }
   // Leaving: whatever the state, the arm is held.
@@ -290,7 +296,33 @@ void Daemon::apply_operator(OperatorCommand c, std::int64_t now) noexcept {
   }
 }
 
-void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
+void Daemon::begin_record(const FrameDesc& d, FrameRecord& rec) const noexcept {
+  rec.sequence = d.sequence;
+  rec.frame_ns = d.timestamp_ns;
+  if (!sim_source_) return;
+  if (const sim::GroundTruth* gt = sim_source_->ground_truth(d.buffer)) {
+    rec.truth = true;
+    rec.true_w_T_e = gt->w_T_e;
+    rec.true_seam_in_view = gt->seam_point.on_stripe && gt->seam_point.in_image;
+    rec.true_seam_w = gt->seam_point.world;
+    rec.true_seam_px = gt->seam_point.pixel;
+    rec.true_seam_s = gt->seam_s;
+  }
+}
+
+void Daemon::end_record(const FrameDesc& d, FrameRecord& rec) noexcept {
+  if (!options_.record_frames) return;
+  rec.done_ns = mono_ns();
+  rec.state = state_.get().state;
+  rec.have_pose = robot_.have_pose;
+  rec.w_T_e = robot_.w_T_e;
+  rec.pose_ns = robot_.pose_ns;
+  rec.link = std::uint8_t(robot_.link);
+  if (!records_.try_push(rec)) records_dropped_.fetch_add(1, std::memory_order_relaxed);
+  if (frame_tap_) frame_tap_->offer(d.sequence, d.data, d.width, d.height, d.stride);
+}
+
+void Daemon::servo_frame(const FrameDesc& d, std::int64_t now, FrameRecord& rec) noexcept {
   frames_.fetch_add(1, std::memory_order_relaxed);
   const vision::ImageView view{d.data, d.width, d.height, std::size_t(d.stride)};
   const std::int64_t t0 = mono_ns();
@@ -299,6 +331,11 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
   vision_hist_.record(t1 - t0);
   const bool ok = result_.ok();
   (ok ? features_ok_ : features_missing_).fetch_add(1, std::memory_order_relaxed);
+  rec.feature = ok;
+  if (ok) {
+    rec.pixel = result_.seam.uv;
+    rec.point_e = config_.sensor.hand_eye * result_.seam.xyz;
+  }
 
   const TrackerState st = state_.get().state;
   if (st == TrackerState::teach) {
@@ -343,11 +380,16 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
     return;
   }
   control::StepResult step = servo_->step(f, executed, robot_.w_T_e);
+  rec.stepped = true;
+  rec.step_status = std::uint8_t(step.status);
+  rec.error_px = step.error_px;
+  rec.error_mm = step.error_mm;
   last_error_px_.store(step.error_px.norm(), std::memory_order_relaxed);
   last_error_mm_.store(step.error_mm.norm(), std::memory_order_relaxed);
   const geometry::Vec3 torch = robot_.w_T_e * live_.servo.torch_tcp;
   const control::SafetyVerdict v =
       gate_.check(step.move, step.correction, live_.servo.period_s, torch, robot_.w_T_e.linear());
+  rec.verdict = std::uint8_t(v);
   if (v != control::SafetyVerdict::ok) {
     limit_events_.fetch_add(1, std::memory_order_relaxed);
     servo_log_.warn("safety: {}", control::to_string(v));
@@ -365,6 +407,9 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now) noexcept {
   c.speed_mm_s = std::max(live_.servo.speed_mm_s, 1.5 * step.move.translation.norm() / live_.servo.period_s);
   c.frame_ts_ns = d.timestamp_ns;
   command_box_.write(c);
+  rec.commanded = true;
+  rec.move = c.move;
+  rec.speed_mm_s = c.speed_mm_s;
   commands_.fetch_add(1, std::memory_order_relaxed);
   const std::int64_t t2 = mono_ns();
   control_hist_.record(t2 - t1);
@@ -382,6 +427,8 @@ void Daemon::robot_loop() noexcept {
   const auto position_period = std::chrono::milliseconds(10);
   bool draining = false;
   auto drain_until = robot::Clock::now();
+  using Transport = config::RobotConfig::Transport;
+  const bool tool_frame = config_.robot.transport == Transport::udp || config_.robot.transport == Transport::can;
   for (;;) {
     heartbeat_[2].fetch_add(1, std::memory_order_relaxed);
     const bool run = running_.load(std::memory_order_acquire);
@@ -409,6 +456,14 @@ void Daemon::robot_loop() noexcept {
           for (int i = 0; i < 3; ++i) m.d[i] = cmd.move.translation[i];
           for (int i = 0; i < 3; ++i) m.d[3 + i] = cmd.move.rotation[i];
           m.frame = robot::Frame::tool;
+          if (!tool_frame && snap.have_pose) {
+            // No tool-frame code on this link (host control / BSC IMOV): the same
+            // move in base axes, turned by the orientation last read.
+            const geometry::Vec3 t = snap.w_T_e.linear() * cmd.move.translation;
+            const geometry::Vec3 r = snap.w_T_e.linear() * cmd.move.rotation;
+            for (int i = 0; i < 3; ++i) m.d[i] = t[i], m.d[3 + i] = r[i];
+            m.frame = robot::Frame::base;
+          }
           m.speed_mm_s = cmd.speed_mm_s;
           cl.submit_move(m, now);
         }

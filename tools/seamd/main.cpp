@@ -15,6 +15,7 @@
 #include "seamtrack/config/config.hpp"
 #include "seamtrack/log/log.hpp"
 #include "seamtrack/runtime/daemon.hpp"
+#include "seamtrack/runtime/weld.hpp"
 
 using namespace seamtrack;
 
@@ -23,9 +24,13 @@ int main(int argc, char** argv) {
   std::string config_path = "/etc/seamtrack/seamtrack.yaml";
   runtime::DaemonOptions opts;
   bool check = false;
+  std::string report;
   app.add_option("--config", config_path, "configuration file (docs/config.md)");
   app.add_option("--socket", opts.socket_override, "status socket path (overrides status.socket)");
   app.add_flag("--check-config", check, "load and validate the configuration, then exit");
+  app.add_option("--report", report,
+                 "run one simulated weld (weld: section, capture.source sim), write this JSON report and a .png plot, "
+                 "exit 0 if it passed, 1 if it failed");
   CLI11_PARSE(app, argc, argv);
   opts.config_path = config_path;
 
@@ -54,6 +59,19 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &mask, nullptr);
   const int sfd = signalfd(-1, &mask, SFD_CLOEXEC);
   signal(SIGPIPE, SIG_IGN);
+
+  if (!report.empty()) {
+    try {
+      runtime::WeldOptions wo{report, argv[0], sfd};
+      return runtime::run_weld(cfg, opts, wo);
+    } catch (const ConfigError& e) {
+      logger->critical("config error: {}", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      logger->critical("weld start-up failed: {}", e.what());
+      return 1;
+    }
+  }
 
   runtime::Daemon daemon(cfg, opts);
   try {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "seamtrack/config/weld_config.hpp"
 #include "seamtrack/config/capture_config.hpp"
 #include "seamtrack/config/control_config.hpp"
 #include "seamtrack/config/node.hpp"
@@ -26,6 +27,7 @@ struct Config {
   ControlConfig control{};
   RtConfig rt{};
   StatusConfig status{};
+  WeldConfig weld{};
   std::vector<std::string> notes;   // things worth logging once logging is up
 };
 

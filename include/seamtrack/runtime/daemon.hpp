@@ -24,6 +24,7 @@
 #include "seamtrack/control/safety.hpp"
 #include "seamtrack/log/rt_log.hpp"
 #include "seamtrack/robot/client.hpp"
+#include "seamtrack/runtime/frame_record.hpp"
 #include "seamtrack/runtime/frame_ring.hpp"
 #include "seamtrack/runtime/histogram.hpp"
 #include "seamtrack/runtime/mailbox.hpp"
@@ -31,6 +32,10 @@
 #include "seamtrack/runtime/status_server.hpp"
 #include "seamtrack/runtime/tracker_state.hpp"
 #include "seamtrack/vision/pipeline.hpp"
+
+namespace seamtrack::capture {
+class SimSource;
+}
 
 namespace seamtrack::runtime {
 
@@ -67,9 +72,19 @@ struct LiveSettings {
   int hold_after_missing = 10;
 };
 
+// Takes a copy of some frames' pixels on the servo thread for a non-RT writer
+// (the recorder): must not block or allocate.
+class FrameTap {
+public:
+  virtual ~FrameTap() = default;
+  virtual void offer(std::uint32_t sequence, const std::uint8_t* data, int width, int height, int stride) noexcept = 0;
+};
+
 struct DaemonOptions {
   std::string config_path;
   std::string socket_override;  // --socket
+  bool record_frames = false;   // fill the FrameRecord ring (take_record)
+  std::size_t record_capacity = 8192;
 };
 
 class Daemon {
@@ -94,11 +109,22 @@ public:
   nlohmann::json handle(const nlohmann::json& request, const Peer& peer);
   const std::string& socket_path() const noexcept { return socket_path_; }
 
+  // Per-frame records (options.record_frames), for one non-RT reader.
+  bool take_record(FrameRecord& out) noexcept { return records_.try_pop(out); }
+  std::uint64_t records_dropped() const noexcept { return records_dropped_.load(std::memory_order_relaxed); }
+  // Before start(): where the servo thread offers frames' pixels.
+  void set_frame_tap(FrameTap* tap) noexcept { frame_tap_ = tap; }
+  // The simulator source, when capture.source is sim (its truth, its renderer).
+  const capture::SimSource* sim_source() const noexcept { return sim_source_; }
+  nlohmann::json stats() const { return stats_json(); }
+
 private:
   void capture_loop() noexcept;
   void servo_loop() noexcept;
   void robot_loop() noexcept;
-  void servo_frame(const FrameDesc& d, std::int64_t now_ns) noexcept;
+  void servo_frame(const FrameDesc& d, std::int64_t now_ns, FrameRecord& rec) noexcept;
+  void begin_record(const FrameDesc& d, FrameRecord& rec) const noexcept;
+  void end_record(const FrameDesc& d, FrameRecord& rec) noexcept;
   void apply_operator(OperatorCommand c, std::int64_t now_ns) noexcept;
   void transition(TrackerState s, StateReason r, std::int64_t now_ns) noexcept;
   void send_hold(std::int64_t now_ns) noexcept;
@@ -128,6 +154,10 @@ private:
   Mailbox<RobotCommand> command_box_;
   Mailbox<RobotSnapshot> robot_box_;
   capture::PoseCell pose_cell_;  // robot I/O → capture (the simulator's closed loop)
+  capture::SimSource* sim_source_ = nullptr;
+  SpscQueue<FrameRecord> records_{options_.record_frames ? options_.record_capacity : 1};
+  std::atomic<std::uint64_t> records_dropped_{0};
+  FrameTap* frame_tap_ = nullptr;
   Mailbox<LiveSettings> live_box_;
   SpscQueue<OperatorCommand> operator_queue_{16};
 

@@ -1,3 +1,3 @@
-# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log, capture, vision, robot, control, rt, status)
+# error: {file}:3:1: sensr: unknown key (expected one of: sensor, log, capture, vision, robot, control, rt, status, weld)
 log: {level: info}
 sensr: {}

@@ -1,0 +1,47 @@
+// One servo frame as it happened, handed from the servo thread to a non-RT
+// reader (the weld report, the recorder) through a preallocated ring: what
+// the camera saw, what vision found, what the controller commanded, the
+// robot state it used and, with the simulator source, the frame's truth.
+#pragma once
+
+#include <cstdint>
+
+#include "seamtrack/control/move.hpp"
+#include "seamtrack/geometry/types.hpp"
+#include "seamtrack/runtime/tracker_state.hpp"
+
+namespace seamtrack::runtime {
+
+struct FrameRecord {
+  std::uint32_t sequence = 0;
+  std::int64_t frame_ns = 0;        // capture time (CLOCK_MONOTONIC)
+  std::int64_t done_ns = 0;         // when the servo finished with it
+  TrackerState state = TrackerState::idle;
+  // Vision.
+  bool feature = false;
+  geometry::Vec2 pixel = geometry::Vec2::Zero();   // seam point (u, v)
+  geometry::Vec3 point_e = geometry::Vec3::Zero(); // end-effector frame, mm
+  // Control (tracking frames only).
+  bool stepped = false;
+  std::uint8_t step_status = 0;     // control::StepStatus
+  std::uint8_t verdict = 0;         // control::SafetyVerdict
+  geometry::Vec2 error_px = geometry::Vec2::Zero();
+  geometry::Vec3 error_mm = geometry::Vec3::Zero();
+  bool commanded = false;           // a move left for the robot
+  control::Move move;               // as sent (after the safety gate)
+  double speed_mm_s = 0;
+  // Robot state the servo used.
+  bool have_pose = false;
+  geometry::Pose w_T_e = geometry::Pose::Identity();
+  std::int64_t pose_ns = 0;
+  std::uint8_t link = 0;            // robot::LinkState
+  // Simulator truth of this frame (capture.source sim).
+  bool truth = false;
+  geometry::Pose true_w_T_e = geometry::Pose::Identity();  // the pose it was rendered from
+  bool true_seam_in_view = false;
+  geometry::Vec3 true_seam_w = geometry::Vec3::Zero();     // seam point where the stripe crosses it
+  geometry::Vec2 true_seam_px = geometry::Vec2::Zero();
+  double true_seam_s = 0;
+};
+
+}  // namespace seamtrack::runtime

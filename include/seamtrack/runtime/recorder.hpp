@@ -1,0 +1,50 @@
+// Recording a weld (weld.record): every FrameRecord as a JSON line
+// (records.jsonl) and every Nth frame as a PNG (frames/frame_SEQ.png), for
+// tuning and for looking into a bad weld offline (docs/weld.md).
+//
+// The servo thread only offers pixels (FrameTap::offer): a memcpy into a free
+// preallocated slot, handed over through an SPSC ring; no free slot means the
+// frame is dropped and counted, never waited for. Everything else (JSON, PNG
+// encoding, files) runs on the non-RT side.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "seamtrack/common/spsc_queue.hpp"
+#include "seamtrack/config/weld_config.hpp"
+#include "seamtrack/runtime/daemon.hpp"
+
+namespace seamtrack::runtime {
+
+class Recorder final : public FrameTap {
+public:
+  Recorder(const config::RecordConfig& config, int width, int height);  // creates the directory; throws Error
+
+  // Servo thread.
+  void offer(std::uint32_t sequence, const std::uint8_t* data, int width, int height, int stride) noexcept override;
+
+  // Non-RT side.
+  void add(const FrameRecord& r);  // one line of records.jsonl
+  void write_pending();            // PNGs of the frames copied so far
+  void finish(const std::vector<FrameRecord>& all);
+  nlohmann::json summary() const;
+
+  static nlohmann::json to_json(const FrameRecord& r);
+
+private:
+  config::RecordConfig config_;
+  int width_, height_;
+  std::vector<std::uint8_t> planes_;
+  std::vector<std::uint32_t> slot_sequence_;
+  SpscQueue<int> free_, filled_;  // writer → servo, servo → writer
+  std::atomic<std::uint64_t> offered_{0}, dropped_{0};
+  std::uint64_t written_ = 0, records_ = 0;
+  std::ofstream jsonl_;
+};
+
+}  // namespace seamtrack::runtime
