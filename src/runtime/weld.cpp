@@ -507,7 +507,7 @@ int run_weld(config::Config cfg, DaemonOptions dopts, const WeldOptions& wo) {
       {"taught_path", {{"start_offset_mm", num(taught_off.norm())},
                        {"end_offset_mm", end_off ? num(taught_end_off.norm()) : json(nullptr)},
                        {"yaw_deg", num(scene.motion.offset_rpy.z() * 180 / M_PI)}}},
-      {"frames", stats["frames"]},
+      {"frames", recs.size()},  // every frame the servo processed (record_drops: 0 when all arrived)
       {"tracking_frames", track_frames},
       {"features_found", with_feature},
       {"commands", commands},

@@ -4,3 +4,8 @@ if(TARGET seamd AND TARGET up6-sim AND TARGET seamctl AND TARGET seam-render)
            ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(seamd.EndToEnd PROPERTIES LABELS "runtime,tsan" TIMEOUT 120)
 endif()
+if(TARGET seamd AND TARGET up6-sim)
+  add_test(NAME seamd.Weld COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seamd_weld.sh
+           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(seamd.Weld PROPERTIES LABELS "runtime;tsan" TIMEOUT 180)
+endif()

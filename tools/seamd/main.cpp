@@ -24,13 +24,17 @@ int main(int argc, char** argv) {
   std::string config_path = "/etc/seamtrack/seamtrack.yaml";
   runtime::DaemonOptions opts;
   bool check = false;
-  std::string report;
+  std::string report, record_dir;
+  int record_decimation = -1;
   app.add_option("--config", config_path, "configuration file (docs/config.md)");
   app.add_option("--socket", opts.socket_override, "status socket path (overrides status.socket)");
   app.add_flag("--check-config", check, "load and validate the configuration, then exit");
   app.add_option("--report", report,
                  "run one simulated weld (weld: section, capture.source sim), write this JSON report and a .png plot, "
                  "exit 0 if it passed, 1 if it failed");
+  app.add_option("--record", record_dir, "with --report: record the weld into this directory (overrides weld.record.dir)");
+  app.add_option("--record-decimation", record_decimation, "with --record: every Nth frame as PNG (0: none)")
+      ->check(CLI::Range(0, 100000));
   CLI11_PARSE(app, argc, argv);
   opts.config_path = config_path;
 
@@ -60,6 +64,8 @@ int main(int argc, char** argv) {
   const int sfd = signalfd(-1, &mask, SFD_CLOEXEC);
   signal(SIGPIPE, SIG_IGN);
 
+  if (!record_dir.empty()) cfg.weld.record.dir = record_dir;
+  if (record_decimation >= 0) cfg.weld.record.frame_decimation = record_decimation;
   if (!report.empty()) {
     try {
       runtime::WeldOptions wo{report, argv[0], sfd};
