@@ -31,7 +31,7 @@ robot:
   udp: {address: 127.0.0.1:10040}   # replaced by the spawned emulator's port
 
 control:
-  mode: image_space
+  mode: look_ahead      # image_space: the chapter's law only (biased on curves: docs/weld.md)
   speed_mm_s: 10
   # The torch tip in the end-effector frame: with the chapter's eTc and laser plane
   # the stripe crosses the image centre 254 mm from the end-effector origin; the
@@ -45,7 +45,7 @@ control:
 weld:
   emulator: spawn
   length_mm: 60
-  approach_mm: 5
+  approach_mm: 25       # the run-in: the stripe is 25 mm ahead of the torch
   max_torch_error_mm: 0.3
   max_torch_rms_mm: 0.1
 

@@ -524,6 +524,9 @@ int run_weld(config::Config cfg, DaemonOptions dopts, const WeldOptions& wo) {
       {"notes", notes},
   };
   if (recorder) report["recording"] = recorder->summary();
+  json series = json::array();  // t s, lateral (left +), vertical (up +), |e| mm
+  for (const auto& e : pl.err) series.push_back({num(e[0]), num(e[1]), num(e[2]), num(e[3])});
+  report["torch_error_series"] = {{"columns", {"t_s", "lateral_mm", "vertical_mm", "error_mm"}}, {"rows", series}};
   std::ofstream(wo.report_path) << report.dump(2) << "\n";
   if (wc.plot) {
     fs::path png = wo.report_path;
