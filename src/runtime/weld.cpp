@@ -225,12 +225,14 @@ bool signalled(int fd) {
 
 // The approach: a relative tool-frame move from the taught start onto the seam,
 // through its own client before seamd takes the link (the operator's jog).
-void jog(const config::RobotConfig& rc, const Vec3& d_tool, std::vector<std::string>& log) {
+void jog(const config::RobotConfig& rc, const Pose& from, const Vec3& d_world, std::vector<std::string>& log) {
   robot::RobotClient cl(robot::make_channel(rc), robot::client_options(rc));
   robot::Move m;
-  for (int i = 0; i < 3; ++i) m.d[i] = d_tool[i];
-  m.frame = rc.transport == config::RobotConfig::Transport::tcp || rc.transport == config::RobotConfig::Transport::serial
-                ? robot::Frame::base : robot::Frame::tool;
+  // Tool frame where the link has one (as seamd sends), else base.
+  const bool base = rc.transport == config::RobotConfig::Transport::tcp || rc.transport == config::RobotConfig::Transport::serial;
+  const Vec3 d = base ? d_world : Vec3(from.linear().transpose() * d_world);
+  for (int i = 0; i < 3; ++i) m.d[i] = d[i];
+  m.frame = base ? robot::Frame::base : robot::Frame::tool;
   m.speed_mm_s = 10;
   const auto deadline = robot::Clock::now() + std::chrono::seconds(10);
   std::uint32_t h = 0;
@@ -249,9 +251,9 @@ void jog(const config::RobotConfig& rc, const Vec3& d_tool, std::vector<std::str
       done = true;
     }
   }
-  log.push_back("approach: jogged " + std::to_string(d_tool.norm()) + " mm onto the seam");
+  log.push_back("approach: jogged " + std::to_string(d.norm()) + " mm onto the seam");
   // Let it arrive (moves at 10 mm/s, then the position loop's lag).
-  sleep_ms(int(1000 * d_tool.norm() / 10) + 300);
+  sleep_ms(int(1000 * d.norm() / 10) + 300);
 }
 
 }  // namespace
@@ -336,7 +338,7 @@ int run_weld(config::Config cfg, DaemonOptions dopts, const WeldOptions& wo) {
   }
 
   // 1. Approach (arc off): from the taught start onto the seam.
-  jog(cfg.robot, taught0.linear().transpose() * (teach_pose.translation() - taught0.translation()), notes);
+  jog(cfg.robot, taught0, teach_pose.translation() - taught0.translation(), notes);
 
   // 2.-3. The daemon: teach, then track.
   dopts.record_frames = true;
