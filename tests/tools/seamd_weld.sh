@@ -8,7 +8,7 @@ T=$(mktemp -d /tmp/seamd-weld.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*"; tail -30 "$T/seamd.log" || true; exit 1; }
 
-sed -e "s#scene: scenes/#scene: $SRC/config/scenes/#" -e "s#length_mm: 60#length_mm: 20#" \
+sed -e "s#scene: scenes/#scene: $SRC/config/scenes/#" -e "s#length_mm: 60#length_mm: 30#" -e "s#approach_mm: 25 #approach_mm: 10 #" \
     -e "s#sink: auto #sink: plain#" "$SRC/config/sim.yaml" > "$T/weld.yaml"
 rc=0
 "$BIN/seamd" --config "$T/weld.yaml" --report "$T/report.json" --record "$T/rec" --record-decimation 4 \
