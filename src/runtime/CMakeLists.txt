@@ -1,4 +1,4 @@
 seamtrack_stage(runtime
-  SOURCES realtime.cpp histogram.cpp status_server.cpp tracker_state.cpp daemon.cpp daemon_status.cpp weld.cpp recorder.cpp
+  SOURCES realtime.cpp histogram.cpp status_server.cpp tracker_state.cpp daemon.cpp daemon_status.cpp weld.cpp recorder.cpp replay_recording.cpp
   DEPS seamtrack_common seamtrack_log seamtrack_config seamtrack_capture seamtrack_vision seamtrack_control
        seamtrack_robot seamtrack_sim OpenCV::imgproc OpenCV::imgcodecs nlohmann_json::nlohmann_json Threads::Threads)

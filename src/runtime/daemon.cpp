@@ -299,6 +299,7 @@ void Daemon::apply_operator(OperatorCommand c, std::int64_t now) noexcept {
 void Daemon::begin_record(const FrameDesc& d, FrameRecord& rec) const noexcept {
   rec.sequence = d.sequence;
   rec.frame_ns = d.timestamp_ns;
+  rec.state = state_.get().state;  // the state the frame is processed in
   if (!sim_source_) return;
   if (const sim::GroundTruth* gt = sim_source_->ground_truth(d.buffer)) {
     rec.truth = true;
@@ -313,7 +314,6 @@ void Daemon::begin_record(const FrameDesc& d, FrameRecord& rec) const noexcept {
 void Daemon::end_record(const FrameDesc& d, FrameRecord& rec) noexcept {
   if (!options_.record_frames) return;
   rec.done_ns = mono_ns();
-  rec.state = state_.get().state;
   rec.have_pose = robot_.have_pose;
   rec.w_T_e = robot_.w_T_e;
   rec.pose_ns = robot_.pose_ns;

@@ -36,6 +36,17 @@ PY
 [ "$rc" -eq 0 ] || fail "exit status $rc for a passing weld"
 [ -s "$T/report.png" ] || fail "no plot"
 
+# The recording replayed offline through vision and the servo reproduces the commands.
+"$BIN/seamd" --config "$T/weld.yaml" --replay-recording "$T/rec" --report "$T/replay.jsonl" > "$T/replay.json" 2>"$T/seamd.log" \
+  || fail "replay exit status"
+python3 - "$T/replay.json" "$T/replay.jsonl" <<'PY' || fail "replay check"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["taught"] and s["commands_compared"] > 20 and s["frames_reprocessed"] > 5, s
+assert s["max_pixel_diff_px"] < 0.05 and s["max_command_diff_mm"] < 0.01, s
+assert sum(1 for _ in open(sys.argv[2])) == s["records"]
+PY
+
 sed -i "s#max_torch_error_mm: 0.3#max_torch_error_mm: 0.00001#" "$T/weld.yaml"
 rc=0
 "$BIN/seamd" --config "$T/weld.yaml" --report "$T/report2.json" > "$T/seamd.log" 2>&1 || rc=$?

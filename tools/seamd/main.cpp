@@ -15,6 +15,7 @@
 #include "seamtrack/config/config.hpp"
 #include "seamtrack/log/log.hpp"
 #include "seamtrack/runtime/daemon.hpp"
+#include "seamtrack/runtime/replay_recording.hpp"
 #include "seamtrack/runtime/weld.hpp"
 
 using namespace seamtrack;
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   bool check = false;
   std::string report, record_dir;
   int record_decimation = -1;
+  std::string replay_dir;
   app.add_option("--config", config_path, "configuration file (docs/config.md)");
   app.add_option("--socket", opts.socket_override, "status socket path (overrides status.socket)");
   app.add_flag("--check-config", check, "load and validate the configuration, then exit");
@@ -35,6 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--record", record_dir, "with --report: record the weld into this directory (overrides weld.record.dir)");
   app.add_option("--record-decimation", record_decimation, "with --record: every Nth frame as PNG (0: none)")
       ->check(CLI::Range(0, 100000));
+  app.add_option("--replay-recording", replay_dir,
+                 "replay a recorded weld offline through vision and the servo with this config's gains; "
+                 "--report FILE gets the per-frame lines, the summary goes to stdout");
   CLI11_PARSE(app, argc, argv);
   opts.config_path = config_path;
 
@@ -64,6 +69,15 @@ int main(int argc, char** argv) {
   const int sfd = signalfd(-1, &mask, SFD_CLOEXEC);
   signal(SIGPIPE, SIG_IGN);
 
+  if (!replay_dir.empty()) {
+    try {
+      std::printf("%s\n", runtime::replay_recording(cfg, replay_dir, report).dump(2).c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      logger->critical("replay: {}", e.what());
+      return 1;
+    }
+  }
   if (!record_dir.empty()) cfg.weld.record.dir = record_dir;
   if (record_decimation >= 0) cfg.weld.record.frame_decimation = record_decimation;
   if (!report.empty()) {
