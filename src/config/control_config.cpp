@@ -17,11 +17,12 @@ double non_negative(const Node& n) {
 }
 
 control::SafetyLimits parse_limits(const Node& node) {
-  node.expect_map().allow_only({"max_step_mm", "max_step_deg", "max_speed_mm_s", "max_correction_mm",
-                                "max_correction_deg", "action", "envelope"});
+  node.expect_map().allow_only({"max_step_mm", "max_step_deg", "max_step_correction_mm", "max_speed_mm_s",
+                                "max_correction_mm", "max_correction_deg", "action", "envelope"});
   control::SafetyLimits l;
   if (auto n = node.find("max_step_mm")) l.max_step_mm = n->positive();
   if (auto n = node.find("max_step_deg")) l.max_step_deg = n->positive();
+  if (auto n = node.find("max_step_correction_mm")) l.max_step_correction_mm = n->positive();
   if (auto n = node.find("max_speed_mm_s")) l.max_speed_mm_s = n->positive();
   if (auto n = node.find("max_correction_mm")) l.max_correction_mm = n->positive();
   if (auto n = node.find("max_correction_deg")) l.max_correction_deg = n->positive();
@@ -63,7 +64,7 @@ geometry::Mat3 parse_gain(const Node& n) {
 
 ControlConfig parse_control(const Node& node) {
   node.expect_map().allow_only({"mode", "speed_mm_s", "kp", "ki", "kd", "integral_limit_mm", "fit_points",
-                                "travel_direction", "torch_tcp", "limits", "hold_after_missing", "teach_frames",
+                                "travel_direction", "torch_tcp", "capture_mm", "limits", "hold_after_missing", "teach_frames",
                                 "teach_max_spread_px"});
   ControlConfig c;
   control::ServoSettings& s = c.servo;
@@ -88,7 +89,9 @@ ControlConfig parse_control(const Node& node) {
     if (s.travel_direction.norm() < 1e-9) n->fail("must not be the zero vector");
   }
   if (auto n = node.find("torch_tcp")) s.torch_tcp = parse_vec3(*n);
+  if (auto n = node.find("capture_mm")) s.capture_mm = n->positive();
   if (auto n = node.find("limits")) c.limits = parse_limits(*n);
+  s.max_correction_step_mm = c.limits.max_step_correction_mm;
   if (auto n = node.find("hold_after_missing")) {
     c.hold_after_missing = n->as<int>();
     if (c.hold_after_missing < 1 || c.hold_after_missing > 1000) n->fail("must be in [1, 1000] frames");

@@ -42,10 +42,13 @@ void HybridServo::teach(const Vec2& desired_pixel) noexcept {
 void HybridServo::reset() noexcept {
   n_points_ = head_ = 0;
   path_count_ = path_head_ = 0;
+  path_rejections_ = 0;
+  rejecting_ = false;
   direction_ = settings_.travel_direction;
   integral_.setZero();
   last_error_.setZero();
   have_last_error_ = false;
+  on_path_ = false;
 }
 
 Vec3 HybridServo::fit_direction() const noexcept {
@@ -74,45 +77,92 @@ Vec3 HybridServo::fit_direction() const noexcept {
 Vec3 HybridServo::pid(const Vec3& e) noexcept {
   const ServoGains& g = settings_.gains;
   const Vec3 candidate = integral_ + e;
-  // Conditional integration: stop integrating once the integral term is at its limit.
-  if (((g.ki * candidate).cwiseAbs().array() <= g.integral_limit_mm).all()) integral_ = candidate;
   const Vec3 de = have_last_error_ ? Vec3(e - last_error_) : Vec3::Zero();
   last_error_ = e;
   have_last_error_ = true;
-  return g.kp * e + g.ki * integral_ + g.kd * de;
+  // Conditional integration: the integral stops growing at its limit, and while
+  // the output is held at max_correction_step_mm.
+  const Vec3 out = g.kp * e + g.ki * candidate + g.kd * de;
+  const double max = settings_.max_correction_step_mm;
+  const bool saturated = out.norm() > max;
+  if (!saturated && ((g.ki * candidate).cwiseAbs().array() <= g.integral_limit_mm).all()) integral_ = candidate;
+  if (!saturated) return g.kp * e + g.ki * integral_ + g.kd * de;
+  const Vec3 held = g.kp * e + g.ki * integral_ + g.kd * de;
+  return held.norm() > max ? Vec3(held * (max / held.norm())) : held;
 }
 
-bool HybridServo::look_ahead(const geometry::Pose& w_T_e, Vec3& error_e, Vec3& tangent_e) noexcept {
+bool HybridServo::look_ahead(const geometry::Pose& w_T_e, double step_len, Vec3& error_e, Vec3& along_e) noexcept {
   if (path_count_ < 2) return false;
   const Vec3 torch = w_T_e * settings_.torch_tcp;
   const int oldest = (path_head_ - path_count_ + kMaxPathPoints) % kMaxPathPoints;
-  double best = INFINITY;
-  Vec3 best_point = Vec3::Zero(), best_tangent = Vec3::Zero();
+  const auto at = [&](int i) -> const Vec3& { return path_[std::size_t((oldest + i) % kMaxPathPoints)]; };
+  double best = INFINITY, best_t = 0;
+  int best_i = -1;
   bool before_start = false;
   for (int i = 0; i + 1 < path_count_; ++i) {
-    const Vec3& a = path_[std::size_t((oldest + i) % kMaxPathPoints)];
-    const Vec3& b = path_[std::size_t((oldest + i + 1) % kMaxPathPoints)];
-    const Vec3 ab = b - a;
+    const Vec3 ab = at(i + 1) - at(i);
     const double len2 = ab.squaredNorm();
     if (len2 <= 0) continue;
-    const double t_raw = (torch - a).dot(ab) / len2;
+    const double t_raw = (torch - at(i)).dot(ab) / len2;
     const double t = std::clamp(t_raw, 0.0, 1.0);
-    const Vec3 p = a + t * ab;
-    const double d = (torch - p).squaredNorm();
+    const double d = (torch - (at(i) + t * ab)).squaredNorm();
     if (d < best) {
-      best = d;
-      best_point = p;
-      best_tangent = ab / std::sqrt(len2);
+      best = d, best_i = i, best_t = t;
       before_start = i == 0 && t_raw < 0;
     }
   }
-  // The torch has not reached the measured path yet.
-  if (before_start || !std::isfinite(best)) return false;
-  Vec3 err = best_point - torch;
-  err -= err.dot(best_tangent) * best_tangent;  // across the seam only
+  // The torch has not reached the measured path yet (or is far from it: the
+  // first points may run sideways while the approach corrects).
+  if (before_start || best_i < 0 || best > settings_.capture_mm * settings_.capture_mm) return false;
+  const Vec3 a = at(best_i), b = at(best_i + 1);
+  const Vec3 tangent = (b - a).normalized();
+  const Vec3 foot = a + best_t * (b - a);
+  Vec3 err = foot - torch;
+  err -= err.dot(tangent) * tangent;  // across the seam only
+  // Along: the chord to the measured point one step further on, so the path's
+  // curvature is fed forward (a tangent step would leave the torch outside a curve).
+  Vec3 from = foot, target = foot + step_len * tangent;
+  double left = step_len;
+  for (int i = best_i + 1; i < path_count_ && left > 0; ++i) {
+    const double seg = (at(i) - from).norm();
+    if (seg >= left) {
+      target = from + (at(i) - from) * (left / seg);
+      left = 0;
+    } else {
+      left -= seg;
+      from = at(i);
+      target = from + left * tangent;  // past the newest point: straight on
+    }
+  }
+  Vec3 along = target - foot;
+  if (along.norm() > 0) along *= step_len / along.norm();
   const geometry::Mat3 r_t = w_T_e.linear().transpose();
   error_e = r_t * err;
-  tangent_e = r_t * best_tangent;
+  along_e = r_t * along;
+  return true;
+}
+
+bool HybridServo::accept_path_point(const Vec3& pw) noexcept {
+  const auto at = [&](int back) -> const Vec3& {
+    return path_[std::size_t((path_head_ - 1 - back + 2 * kMaxPathPoints) % kMaxPathPoints)];
+  };
+  const Vec3& newest = at(0);
+  int back = 1;
+  while (back + 1 < path_count_ && (newest - at(back)).norm() < 5.0) ++back;
+  if (path_count_ < 2 || (newest - at(back)).norm() < 1.0) return true;  // no direction yet
+  const Vec3 dir = (newest - at(back)).normalized();
+  const Vec3 d = pw - newest;
+  const double off = (d - d.dot(dir) * dir).norm();
+  if (off <= settings_.path_gate_mm) {
+    rejecting_ = false;
+    return true;
+  }
+  ++path_rejections_;
+  if (!rejecting_) rejecting_ = true, first_rejected_ = pw;
+  if ((pw - first_rejected_).norm() < settings_.path_reacquire_mm) return false;
+  // The seam really is over there: restart the path from this point.
+  rejecting_ = false;
+  path_count_ = 0;
   return true;
 }
 
@@ -132,7 +182,7 @@ StepResult HybridServo::step(const Feature& f, const geometry::Pose& executed, c
     if (settings_.mode == ServoMode::look_ahead) {
       const Vec3 pw = w_T_e * f.point_ee;
       const Vec3& last = path_[std::size_t((path_head_ - 1 + kMaxPathPoints) % kMaxPathPoints)];
-      if (path_count_ == 0 || (pw - last).norm() > 0.1) {
+      if (path_count_ == 0 || ((pw - last).norm() > 0.1 && accept_path_point(pw))) {
         path_[std::size_t(path_head_)] = pw;
         path_head_ = (path_head_ + 1) % kMaxPathPoints;
         path_count_ = std::min(path_count_ + 1, kMaxPathPoints);
@@ -146,11 +196,13 @@ StepResult HybridServo::step(const Feature& f, const geometry::Pose& executed, c
   const double step_len = settings_.speed_mm_s * settings_.period_s;
   r.along = step_len * direction_;
 
-  Vec3 error_e, tangent_e;
-  if (settings_.mode == ServoMode::look_ahead && look_ahead(w_T_e, error_e, tangent_e)) {
+  Vec3 error_e, along_e;
+  if (settings_.mode == ServoMode::look_ahead && look_ahead(w_T_e, step_len, error_e, along_e)) {
+    // The error changes meaning (stripe point -> torch): start the PID afresh.
+    if (!on_path_) integral_.setZero(), have_last_error_ = false, on_path_ = true;
     r.error_mm = error_e;
     r.correction = pid(error_e);  // move the torch toward the measured path
-    r.along = step_len * tangent_e;
+    r.along = along_e;
     r.status = StepStatus::tracking;
   } else if (f.valid) {
     const auto ideal_f = sensor_.camera().undistort_pixel(f.pixel);
@@ -158,7 +210,9 @@ StepResult HybridServo::step(const Feature& f, const geometry::Pose& executed, c
     if (ideal_f && ideal_d) {
       r.error_px = *ideal_d - *ideal_f;
       r.error_mm = geometry::image_to_end_effector_jacobian(sensor_, *ideal_f) * r.error_px;
-      r.correction = -pid(r.error_mm);
+      // The PID works on the move needed (a world-fixed point moves by -Δ in E),
+      // the same sign as the look-ahead error, so its state means the same in both.
+      r.correction = pid(-r.error_mm);
       r.status = settings_.mode == ServoMode::look_ahead ? StepStatus::approaching : StepStatus::tracking;
     } else {
       r.status = StepStatus::coasting;

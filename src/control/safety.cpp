@@ -19,11 +19,13 @@ const char* to_string(SafetyVerdict v) noexcept {
     case SafetyVerdict::clipped_step: return "step clipped to max_step";
     case SafetyVerdict::clipped_speed: return "step clipped to max_speed";
     case SafetyVerdict::clipped_correction: return "correction clipped to max_correction";
+    case SafetyVerdict::clipped_step_correction: return "correction clipped to max_step_correction";
     case SafetyVerdict::hold_not_finite: return "hold: command not finite";
     case SafetyVerdict::hold_step: return "hold: step over max_step";
     case SafetyVerdict::hold_speed: return "hold: speed over max_speed";
     case SafetyVerdict::hold_correction: return "hold: correction over max_correction";
     case SafetyVerdict::hold_envelope: return "hold: torch would leave the work envelope";
+    case SafetyVerdict::hold_step_correction: return "hold: correction over max_step_correction";
   }
   return "unknown";
 }
@@ -39,6 +41,15 @@ SafetyVerdict SafetyGate::check(Move& m, const geometry::Vec3& correction_in, do
   const bool clip = limits_.action == LimitAction::clip;
   SafetyVerdict verdict = SafetyVerdict::ok;
 
+  // Per step: the cross-seam part alone, so the travel along the seam is kept.
+  // (A servo output clamped to exactly the limit passes despite rounding.)
+  if (correction.norm() > limits_.max_step_correction_mm * (1 + 1e-9)) {
+    if (!clip) return hold(SafetyVerdict::hold_step_correction);
+    const geometry::Vec3 allowed = correction * (limits_.max_step_correction_mm / correction.norm());
+    m.translation += allowed - correction;
+    correction = allowed;
+    verdict = SafetyVerdict::clipped_step_correction;
+  }
   // Accumulated correction: the sent corrections may not carry the torch more
   // than max_correction from the taught path.
   const geometry::Vec3 next = correction_ + correction;

@@ -198,11 +198,14 @@ TEST(HybridServo, UnstableGainsEndInALimitHold) {
   cell.seam = [k](double s) { return Vec3(s * k); };
   ServoSettings st = settings_for(cell, ServoMode::image_space, 3.0);
   st.gains.kp = 2.5 * geometry::Mat3::Identity();
+  st.max_correction_step_mm = 100;  // no output clamp: the gate is what stops it
   HybridServo servo(cell.sensor, st);
   servo.teach(cell.observe()->pixel);
   cell.w_T_e.pretranslate(1.0 * lateral);
   SafetyLimits limits;
   limits.max_correction_mm = 10;
+  limits.max_step_correction_mm = 100;  // the accumulated limit is the one under test
+  limits.max_step_mm = 100;
   limits.action = LimitAction::hold;
   SafetyGate gate(limits);
   Pose executed = Pose::Identity();

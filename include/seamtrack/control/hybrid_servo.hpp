@@ -13,7 +13,8 @@
 //
 // Look-ahead mode (beyond the chapter): the stripe runs ahead of the torch, so
 // measured seam points are kept in the world frame and the torch is steered onto
-// the measured path when it gets there, with the path's tangent as feed-forward.
+// the measured path when it gets there; the along-seam step follows the chord of
+// the measured path (curvature feed-forward).
 // It needs the robot's pose w_T_e each step. Until the torch reaches the first
 // measured point it uses the image-space law.
 #pragma once
@@ -32,7 +33,7 @@ struct ServoGains {
   geometry::Mat3 kp = 0.5 * geometry::Mat3::Identity();
   geometry::Mat3 ki = geometry::Vec3(0.05, 0.01, 0.02).asDiagonal();
   geometry::Mat3 kd = geometry::Mat3::Zero();
-  double integral_limit_mm = 5.0;  // anti-windup: |Ki ∫e| per axis
+  double integral_limit_mm = 0.5;  // anti-windup: |Ki ∫e| per axis, mm per step
 };
 
 struct ServoSettings {
@@ -45,6 +46,19 @@ struct ServoSettings {
   // direction), used before enough points exist and to orient the fit.
   geometry::Vec3 travel_direction = geometry::Vec3::UnitY();
   geometry::Vec3 torch_tcp = geometry::Vec3::Zero();  // torch tip in the end-effector frame
+  // Look-ahead: the torch is on the measured path once it is past the first
+  // measured point and at most this far from the path.
+  double capture_mm = 5.0;
+  // Look-ahead: a measured point further than this from the path so far (its line
+  // through the last ~5 mm) is not added: the seam does not jump in the world,
+  // a feature on scrap or spatter does. After the rejected points have spanned
+  // path_reacquire_mm along the seam, the path restarts from them.
+  double path_gate_mm = 1.0;
+  // Largest cross-seam correction per step the servo asks for; while its output is
+  // at this limit the integrator stands still (anti-windup against the limit).
+  // config::parse_control sets it from limits.max_step_correction_mm.
+  double max_correction_step_mm = 0.1;
+  double path_reacquire_mm = 15.0;
 };
 
 struct Feature {
@@ -89,6 +103,8 @@ public:
   void set_settings(const ServoSettings& s) noexcept;
   const ServoSettings& settings() const noexcept { return settings_; }
   void reset() noexcept;  // clears history and integrators, keeps the taught point
+  // Look-ahead: measured points the path gate has refused so far.
+  int path_rejections() const noexcept { return path_rejections_; }
 
   // One frame. executed: eOld_T_eNew, the end-effector motion since the last
   // step (from the robot's position, or the acknowledged moves). w_T_e: the
@@ -99,7 +115,8 @@ public:
 private:
   geometry::Vec3 fit_direction() const noexcept;
   geometry::Vec3 pid(const geometry::Vec3& error) noexcept;
-  bool look_ahead(const geometry::Pose& w_T_e, geometry::Vec3& error_e, geometry::Vec3& tangent_e) noexcept;
+  bool look_ahead(const geometry::Pose& w_T_e, double step_len, geometry::Vec3& error_e,
+                  geometry::Vec3& along_e) noexcept;
 
   geometry::SensorModel sensor_;
   ServoSettings settings_;
@@ -114,10 +131,15 @@ private:
   std::array<geometry::Vec3, kMaxPathPoints> path_{};  // look-ahead: seam points, world frame
   int path_count_ = 0;
   int path_head_ = 0;
+  int path_rejections_ = 0;
+  bool rejecting_ = false;
+  geometry::Vec3 first_rejected_ = geometry::Vec3::Zero();
+  bool accept_path_point(const geometry::Vec3& pw) noexcept;
 
   geometry::Vec3 integral_ = geometry::Vec3::Zero();
   geometry::Vec3 last_error_ = geometry::Vec3::Zero();
   bool have_last_error_ = false;
+  bool on_path_ = false;  // look-ahead: the torch has reached the measured path
 };
 
 }  // namespace seamtrack::control
