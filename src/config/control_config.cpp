@@ -64,7 +64,8 @@ geometry::Mat3 parse_gain(const Node& n) {
 
 ControlConfig parse_control(const Node& node) {
   node.expect_map().allow_only({"mode", "speed_mm_s", "kp", "ki", "kd", "integral_limit_mm", "fit_points",
-                                "travel_direction", "torch_tcp", "capture_mm", "limits", "hold_after_missing", "teach_frames",
+                                "travel_direction", "torch_tcp", "capture_mm", "path_gate_mm",
+                                "path_reacquire_mm", "limits", "hold_after_missing", "teach_frames",
                                 "teach_max_spread_px"});
   ControlConfig c;
   control::ServoSettings& s = c.servo;
@@ -90,6 +91,8 @@ ControlConfig parse_control(const Node& node) {
   }
   if (auto n = node.find("torch_tcp")) s.torch_tcp = parse_vec3(*n);
   if (auto n = node.find("capture_mm")) s.capture_mm = n->positive();
+  if (auto n = node.find("path_gate_mm")) s.path_gate_mm = n->positive();
+  if (auto n = node.find("path_reacquire_mm")) s.path_reacquire_mm = n->positive();
   if (auto n = node.find("limits")) c.limits = parse_limits(*n);
   s.max_correction_step_mm = c.limits.max_step_correction_mm;
   if (auto n = node.find("hold_after_missing")) {

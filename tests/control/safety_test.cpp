@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "seamtrack/config/control_config.hpp"
 #include "seamtrack/control/safety.hpp"
 
 using namespace seamtrack::control;
@@ -135,4 +136,18 @@ TEST(Safety, NothingOutsideTheLimitsLeaves) {
     }
     EXPECT_GT(sent_correction.norm(), 0);
   }
+}
+
+// The servo clamps its own output to the gate's per-step limit (so its
+// anti-windup knows about it): the config sets both from one key.
+TEST(Safety, ConfigSetsTheServoClampFromTheLimit) {
+  const auto c = seamtrack::config::parse_control(seamtrack::config::Node::parse_text(
+      "limits: {max_step_correction_mm: 0.25}\npath_gate_mm: 2\npath_reacquire_mm: 30\ncapture_mm: 4\n", "t.yaml"));
+  EXPECT_DOUBLE_EQ(c.limits.max_step_correction_mm, 0.25);
+  EXPECT_DOUBLE_EQ(c.servo.max_correction_step_mm, 0.25);
+  EXPECT_DOUBLE_EQ(c.servo.path_gate_mm, 2);
+  EXPECT_DOUBLE_EQ(c.servo.path_reacquire_mm, 30);
+  EXPECT_DOUBLE_EQ(c.servo.capture_mm, 4);
+  const auto d = seamtrack::config::parse_control(seamtrack::config::Node::parse_text("speed_mm_s: 3\n", "t.yaml"));
+  EXPECT_DOUBLE_EQ(d.servo.max_correction_step_mm, d.limits.max_step_correction_mm);
 }

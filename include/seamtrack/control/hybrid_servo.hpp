@@ -16,7 +16,8 @@
 // the measured path when it gets there; the along-seam step follows the chord of
 // the measured path (curvature feed-forward).
 // It needs the robot's pose w_T_e each step. Until the torch reaches the first
-// measured point it uses the image-space law.
+// measured point (within capture_mm) it uses the image-space law. Measured points
+// that jump away from the path in the world are refused (path_gate_mm).
 #pragma once
 
 #include <array>
@@ -54,11 +55,11 @@ struct ServoSettings {
   // a feature on scrap or spatter does. After the rejected points have spanned
   // path_reacquire_mm along the seam, the path restarts from them.
   double path_gate_mm = 1.0;
+  double path_reacquire_mm = 15.0;
   // Largest cross-seam correction per step the servo asks for; while its output is
   // at this limit the integrator stands still (anti-windup against the limit).
   // config::parse_control sets it from limits.max_step_correction_mm.
   double max_correction_step_mm = 0.1;
-  double path_reacquire_mm = 15.0;
 };
 
 struct Feature {
