@@ -86,9 +86,8 @@ Vec3 HybridServo::pid(const Vec3& e) noexcept {
   const double max = settings_.max_correction_step_mm;
   const bool saturated = out.norm() > max;
   if (!saturated && ((g.ki * candidate).cwiseAbs().array() <= g.integral_limit_mm).all()) integral_ = candidate;
-  if (!saturated) return g.kp * e + g.ki * integral_ + g.kd * de;
-  const Vec3 held = g.kp * e + g.ki * integral_ + g.kd * de;
-  return held.norm() > max ? Vec3(held * (max / held.norm())) : held;
+  const Vec3 u = g.kp * e + g.ki * integral_ + g.kd * de;
+  return u.norm() > max ? Vec3(u * (max / u.norm())) : u;
 }
 
 bool HybridServo::look_ahead(const geometry::Pose& w_T_e, double step_len, Vec3& error_e, Vec3& along_e) noexcept {
