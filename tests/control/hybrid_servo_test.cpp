@@ -190,8 +190,9 @@ TEST(HybridServo, LookAheadKeepsTheTorchOnACurvedSeam) {
   EXPECT_LT(torch_error[1], 0.3);   // look-ahead: on the seam
 }
 
-// Gains far outside (49) (Kp = 2.5: the image error overshoots and grows) must
-// end at the safety limit, never run away.
+// Kp = 2.5 (it satisfies the continuous-time (49), but the sampled loop has
+// |1 - Kp| > 1: the image error overshoots and grows) must end at the safety
+// limit, never run away.
 TEST(HybridServo, UnstableGainsEndInALimitHold) {
   Cell cell;
   const Vec3 k = cell.k, lateral = Vec3::UnitZ().cross(cell.k);
