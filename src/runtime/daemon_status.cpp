@@ -49,7 +49,9 @@ nlohmann::json mat_json(const geometry::Mat3& m) {
 bool is_live_key(const std::string& key) {
   static const char* keys[] = {"control.speed_mm_s", "control.kp", "control.ki", "control.kd",
                                "control.integral_limit_mm", "control.hold_after_missing",
+                               "control.capture_mm", "control.path_gate_mm", "control.path_reacquire_mm",
                                "control.limits.max_step_mm", "control.limits.max_step_deg",
+                               "control.limits.max_step_correction_mm",
                                "control.limits.max_speed_mm_s", "control.limits.max_correction_mm",
                                "control.limits.max_correction_deg", "control.limits.action"};
   for (const char* k : keys)
@@ -120,8 +122,12 @@ nlohmann::json Daemon::get_key(const std::string& key) const {
   if (key == "control.kd") return mat_json(s.gains.kd);
   if (key == "control.integral_limit_mm") return s.gains.integral_limit_mm;
   if (key == "control.hold_after_missing") return status_live_.hold_after_missing;
+  if (key == "control.capture_mm") return s.capture_mm;
+  if (key == "control.path_gate_mm") return s.path_gate_mm;
+  if (key == "control.path_reacquire_mm") return s.path_reacquire_mm;
   if (key == "control.limits.max_step_mm") return l.max_step_mm;
   if (key == "control.limits.max_step_deg") return l.max_step_deg;
+  if (key == "control.limits.max_step_correction_mm") return l.max_step_correction_mm;
   if (key == "control.limits.max_speed_mm_s") return l.max_speed_mm_s;
   if (key == "control.limits.max_correction_mm") return l.max_correction_mm;
   if (key == "control.limits.max_correction_deg") return l.max_correction_deg;
@@ -156,6 +162,9 @@ nlohmann::json Daemon::set_key(const std::string& key, const std::string& value)
   else if (key == "control.kd") next.servo.gains.kd = parsed.servo.gains.kd;
   else if (key == "control.integral_limit_mm") next.servo.gains.integral_limit_mm = parsed.servo.gains.integral_limit_mm;
   else if (key == "control.hold_after_missing") next.hold_after_missing = parsed.hold_after_missing;
+  else if (key == "control.capture_mm") next.servo.capture_mm = parsed.servo.capture_mm;
+  else if (key == "control.path_gate_mm") next.servo.path_gate_mm = parsed.servo.path_gate_mm;
+  else if (key == "control.path_reacquire_mm") next.servo.path_reacquire_mm = parsed.servo.path_reacquire_mm;
   else {
     // A limits key: the parsed limits hold that key with the others at defaults;
     // copy just the one that was set.
@@ -163,6 +172,10 @@ nlohmann::json Daemon::set_key(const std::string& key, const std::string& value)
     control::SafetyLimits& l = next.limits;
     if (key == "control.limits.max_step_mm") l.max_step_mm = p.max_step_mm;
     else if (key == "control.limits.max_step_deg") l.max_step_deg = p.max_step_deg;
+    else if (key == "control.limits.max_step_correction_mm") {
+      l.max_step_correction_mm = p.max_step_correction_mm;
+      next.servo.max_correction_step_mm = p.max_step_correction_mm;  // the servo clamps its own output to it
+    }
     else if (key == "control.limits.max_speed_mm_s") l.max_speed_mm_s = p.max_speed_mm_s;
     else if (key == "control.limits.max_correction_mm") l.max_correction_mm = p.max_correction_mm;
     else if (key == "control.limits.max_correction_deg") l.max_correction_deg = p.max_correction_deg;

@@ -47,6 +47,9 @@ C hold >/dev/null; wait_state hold
 C resume >/dev/null; wait_state tracking
 C set control.kp 0.4 >/dev/null || fail "live set refused"
 C --json get control.kp | grep -q '0.4' || fail "live set not visible"
+C set control.limits.max_step_correction_mm 0.2 >/dev/null || fail "live set of the per-step correction limit refused"
+C --json get control.limits.max_step_correction_mm | grep -q '0.2' || fail "per-step correction limit not visible"
+C set control.path_gate_mm 0.8 >/dev/null || fail "live set of the path gate refused"
 if C set rt.enforce true 2>"$T/err"; then fail "restart-only key accepted"; fi
 grep -q "restart-only" "$T/err" || fail "restart-only refusal unclear: $(cat "$T/err")"
 if C set control.kp banana 2>"$T/err"; then fail "bad value accepted"; fi
