@@ -22,6 +22,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -253,6 +254,17 @@ protected:
     ASSERT_TRUE(cell && cell->start_error.empty()) << (cell ? cell->start_error : "no cell");
     ASSERT_TRUE(cell->alive()) << "seamd ended (" << cell->how_it_ended() << "); its log:\n" << tail(cell->seamd_log);
   }
+  // The operator's resume after a hold: tracking again, and (when moves_before is
+  // given) the robot acknowledging moves again.
+  static void resume(std::optional<std::uint64_t> moves_before = std::nullopt) {
+    int rc = -1;
+    cell->seamctl("resume", &rc);
+    EXPECT_EQ(rc, 0);
+    EXPECT_TRUE(wait_for([] { return cell->state_is("tracking"); }, 10)) << cell->status().dump();
+    if (!moves_before) return;
+    EXPECT_TRUE(wait_for([&] { return cell->resume_if_stalled() && cell->moves_ok() >= *moves_before + 10; }, 30))
+        << cell->stats()["link"].dump();
+  }
 };
 
 // Policy and priority of each thread of a process, by name, as the kernel has them.
@@ -368,12 +380,7 @@ TEST_F(Seamd, StalledCameraHoldsWithinTheTimeoutAndRecovers) {
   vmtest::set_control(vmtest::kCaptureNode, "Percentage of Dropped Buffers", 0);
   EXPECT_TRUE(wait_for([] { return cell->status().value("camera", "") == "ok"; }, 10)) << cell->status().dump();
   EXPECT_TRUE(cell->state_is("hold", "camera stalled")) << "the hold stays until the operator resumes";
-  int rc = -1;
-  cell->seamctl("resume", &rc);
-  EXPECT_EQ(rc, 0);
-  EXPECT_TRUE(wait_for([] { return cell->state_is("tracking"); }, 10)) << cell->status().dump();
-  EXPECT_TRUE(wait_for([&] { return cell->resume_if_stalled() && cell->moves_ok() >= moves + 10; }, 30))
-      << cell->stats()["link"].dump();
+  resume(moves);
 }
 
 // `ip link set vcan0 down` mid-run: the link goes down, seamd holds; the link
@@ -396,12 +403,7 @@ TEST_F(Seamd, CanInterfaceDownHoldsAndRecovers) {
       << cell->stats()["link"].dump();
   EXPECT_GE(cell->stats()["link"].value("link_downs", std::uint64_t(0)), 1u);
   const std::uint64_t moves = cell->moves_ok();
-  int rc = -1;
-  cell->seamctl("resume", &rc);
-  EXPECT_EQ(rc, 0);
-  EXPECT_TRUE(wait_for([] { return cell->state_is("tracking"); }, 10)) << cell->status().dump();
-  EXPECT_TRUE(wait_for([&] { return cell->resume_if_stalled() && cell->moves_ok() >= moves + 10; }, 30))
-      << cell->stats()["link"].dump();
+  resume(moves);
 }
 
 // The camera unplugged (vivid's Disconnect): camera-lost hold; seamd reopens the
@@ -421,10 +423,7 @@ TEST_F(Seamd, RemovedCameraHoldsAndRecovers) {
   const std::uint64_t found = cell->features_found();
   EXPECT_TRUE(wait_for([&] { return cell->features_found() >= found + 10; }, 30)) << cell->stats().dump();
   EXPECT_EQ(cell->status().value("camera", ""), "ok");
-  int rc = -1;
-  cell->seamctl("resume", &rc);
-  EXPECT_EQ(rc, 0);
-  EXPECT_TRUE(wait_for([] { return cell->state_is("tracking"); }, 10)) << cell->status().dump();
+  resume();
   std::printf("FIGURE seamd after disconnect: hold reason '%s', capture %s\n", s.value("reason", "").c_str(),
               cell->stats()["capture"].dump().c_str());
 }

@@ -216,19 +216,35 @@ TEST(Negotiation, GainIsSetAndMissingExposureIsAnError) {
   EXPECT_NE(std::string(s.last_error()).find("no V4L2_CID_EXPOSURE_ABSOLUTE"), std::string::npos) << s.last_error();
 }
 
+// vivid's output looped back into its capture: the test's frames streaming out
+// (started first: vivid decides on loopback at capture STREAMON), captured by
+// the project's source. HDMI input: the rate comes from the DV timing (fps 0).
+struct LoopbackStream {
+  explicit LoopbackStream(config::PixelFormat f = config::PixelFormat::grey)
+      : LoopbackStream(f, output_frames(f)) {}
+  LoopbackStream(config::PixelFormat f, std::vector<std::vector<std::uint8_t>> frames)
+      : out(capture::fourcc(f), kW, kH, capture::bytes_per_pixel(f), std::move(frames)), src(capture_config(f, input)) {
+    out.start();
+    src.start();
+  }
+  static config::CaptureConfig capture_config(config::PixelFormat f, int input) {
+    config::CaptureConfig c = webcam(f);
+    c.input = input;
+    c.fps = 0;
+    return c;
+  }
+  int input = vmtest::prepare_capture_loopback();
+  vmtest::OutputStreamer out;
+  capture::V4l2Source src;
+};
+
 // Output -> capture loopback: what the test writes comes back byte-exact.
 class Loopback : public testing::TestWithParam<config::PixelFormat> {};
 
 TEST_P(Loopback, FramesComeBackByteExact) {
   const config::PixelFormat f = GetParam();
-  const int input = vmtest::prepare_capture_loopback();
-  vmtest::OutputStreamer out(capture::fourcc(f), kW, kH, capture::bytes_per_pixel(f), output_frames(f));
-  out.start();  // before capture STREAMON: vivid decides on loopback then
-  config::CaptureConfig c = webcam(f);
-  c.input = input;
-  c.fps = 0;  // HDMI: the rate comes from the DV timing
-  capture::V4l2Source s(c);
-  s.start();
+  LoopbackStream loop(f);
+  capture::V4l2Source& s = loop.src;
   std::set<int> seen;
   int exact = 0, skipped_warmup = 0;
   std::uint32_t prev = 0;
@@ -252,14 +268,14 @@ TEST_P(Loopback, FramesComeBackByteExact) {
   }
   const auto resets = s.stats().sequence_resets;
   s.stop();
-  out.stop();
+  loop.out.stop();
   EXPECT_GE(exact, 24);
   EXPECT_GE(seen.size(), 4u) << "the frames stream: several different ones come back";
   EXPECT_LE(skipped_warmup, 4);
   std::printf("FIGURE loopback %s %dx%d: %d frames byte-exact, %zu distinct patterns, %d warm-up frames, %llu written, "
               "%llu device sequence resets\n",
               config::to_string(f).data(), kW, kH, exact, seen.size(), skipped_warmup,
-              static_cast<unsigned long long>(out.written()), static_cast<unsigned long long>(resets));
+              static_cast<unsigned long long>(loop.out.written()), static_cast<unsigned long long>(resets));
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, Loopback,
@@ -270,15 +286,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, Loopback,
 // With the output stopped, vivid keeps capturing but draws its own test pattern:
 // a stopped writer is not a stalled camera (docs/testing.md).
 TEST(Loopback, StoppedOutputGivesTestPatternFramesNotAStall) {
-  const int input = vmtest::prepare_capture_loopback();
-  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1,
-                             output_frames(config::PixelFormat::grey));
-  out.start();
-  config::CaptureConfig c = webcam();
-  c.input = input;
-  c.fps = 0;
-  capture::V4l2Source s(c);
-  s.start();
+  LoopbackStream loop;
+  capture::V4l2Source& s = loop.src;
   int ours = 0;
   for (int i = 0; i < 20 && ours < 3; ++i) {
     FrameView v;
@@ -287,7 +296,7 @@ TEST(Loopback, StoppedOutputGivesTestPatternFramesNotAStall) {
     ASSERT_TRUE(s.requeue(v.index));
   }
   ASSERT_EQ(ours, 3) << "the loopback runs";
-  out.stop();
+  loop.out.stop();
   int after = 0, pattern_frames = 0;
   for (int i = 0; i < 12; ++i) {
     FrameView v;
@@ -424,15 +433,8 @@ TEST(Faults, FatalStreamingErrorIsReportedThenRecovers) {
 // ring, from which the capture thread requeues them. Every frame the servo sees
 // must be one the test wrote, byte for byte.
 TEST(Pipeline, LoopbackFramesThroughCaptureThreadAndFrameRing) {
-  const int input = vmtest::prepare_capture_loopback();
-  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1,
-                             output_frames(config::PixelFormat::grey));
-  out.start();
-  config::CaptureConfig c = webcam();
-  c.input = input;
-  c.fps = 0;
-  capture::V4l2Source src(c);
-  src.start();
+  LoopbackStream loop;
+  capture::V4l2Source& src = loop.src;
   runtime::FrameRing ring(4);
   std::atomic<bool> stop{false};
   std::atomic<int> verified{0}, wrong{0}, capture_failures{0};
@@ -484,7 +486,7 @@ TEST(Pipeline, LoopbackFramesThroughCaptureThreadAndFrameRing) {
   servo.join();
   cap.join();
   src.stop();
-  out.stop();
+  loop.out.stop();
 
   EXPECT_EQ(cap.report().policy, runtime::SchedPolicy::fifo);
   EXPECT_EQ(cap.report().priority, 85);
@@ -518,14 +520,8 @@ TEST(Loopback, SimulatorFramesComeBackByteExactAndTheSeamIsFound) {
   vision::Pipeline pipeline(vc, vmtest::loopback_sensor());
   vision::FrameResult r = pipeline.make_result();
 
-  const int input = vmtest::prepare_capture_loopback();
-  vmtest::OutputStreamer out(capture::fourcc(config::PixelFormat::grey), kW, kH, 1, frames);
-  out.start();
-  config::CaptureConfig c = webcam();
-  c.input = input;
-  c.fps = 0;
-  capture::V4l2Source s(c);
-  s.start();
+  LoopbackStream loop(config::PixelFormat::grey, frames);
+  capture::V4l2Source& s = loop.src;
   std::set<std::size_t> seen;
   int exact = 0, other = 0, found = 0;
   double sum2_px = 0, max_px = 0, sum2_mm = 0, max_mm = 0;
@@ -560,7 +556,7 @@ TEST(Loopback, SimulatorFramesComeBackByteExactAndTheSeamIsFound) {
     ASSERT_TRUE(s.requeue(v.index));
   }
   s.stop();
-  out.stop();
+  loop.out.stop();
   EXPECT_GE(exact, 16);
   EXPECT_LE(other, 4) << "only warm-up frames may differ";
   EXPECT_GE(seen.size(), 4u);
