@@ -124,8 +124,10 @@ void ReplaySource::decode_video() {
   const std::string& path = config_.replay.video;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw DeviceError("replay " + path + ": not a file");
-  cv::VideoCapture video(path, cv::CAP_ANY);
-  if (!video.isOpened()) throw DeviceError("replay " + path + ": no OpenCV video backend can open it");
+  // FFmpeg only: CAP_ANY would also probe GStreamer, image sequences and camera
+  // backends (libusb) on a file, each with its own log noise and leaks.
+  cv::VideoCapture video(path, cv::CAP_FFMPEG);
+  if (!video.isOpened()) throw DeviceError("replay " + path + ": OpenCV's FFmpeg backend cannot open it");
   const std::size_t w = std::size_t(config_.width), h = std::size_t(config_.height);
   names_.clear();
   pixels_.clear();

@@ -304,7 +304,7 @@ TEST_F(ReplayVideo, MissingOrUndecodableFileIsRefused) {
   std::fclose(f);
   capture::ReplaySource src(cfg_);
   const std::string e = start_error(src);
-  const bool named = e.find("run.avi: no OpenCV video backend can open it") != std::string::npos ||
+  const bool named = e.find("run.avi: OpenCV's FFmpeg backend cannot open it") != std::string::npos ||
                      e.find("run.avi: no frame could be decoded") != std::string::npos;
   EXPECT_TRUE(named) << e;
 }
