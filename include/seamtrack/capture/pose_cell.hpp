@@ -1,7 +1,10 @@
 // The robot's latest pose, from the thread that reads it (robot I/O) to the
 // thread that renders from it (the simulator's capture thread): a seqlock over
 // atomic words. One writer, any readers; the writer never waits, a reader
-// retries only while a write is in progress. No allocation, no lock.
+// retries only while a write is in progress. No allocation, no lock. The words
+// are stored with release and loaded with acquire instead of fences (free on
+// x86, and visible to ThreadSanitizer, which does not model fences): a reader
+// that sees any word of a write in progress then sees the odd sequence.
 #pragma once
 
 #include <array>
@@ -17,11 +20,10 @@ public:
   void publish(const geometry::Pose& w_T_e, std::int64_t ns) noexcept {
     const std::uint64_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);  // odd: writing
-    std::atomic_thread_fence(std::memory_order_release);
     const auto& m = w_T_e.matrix();
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 3; ++r) words_[std::size_t(c * 3 + r)].store(m(r, c), std::memory_order_relaxed);
-    ns_.store(ns, std::memory_order_relaxed);
+      for (int r = 0; r < 3; ++r) words_[std::size_t(c * 3 + r)].store(m(r, c), std::memory_order_release);
+    ns_.store(ns, std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);
   }
 
@@ -33,9 +35,8 @@ public:
       if (s0 & 1) continue;
       geometry::Pose p = geometry::Pose::Identity();
       for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 3; ++r) p.matrix()(r, c) = words_[std::size_t(c * 3 + r)].load(std::memory_order_relaxed);
-      const std::int64_t t = ns_.load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
+        for (int r = 0; r < 3; ++r) p.matrix()(r, c) = words_[std::size_t(c * 3 + r)].load(std::memory_order_acquire);
+      const std::int64_t t = ns_.load(std::memory_order_acquire);
       if (seq_.load(std::memory_order_relaxed) == s0) {
         w_T_e = p;
         if (ns) *ns = t;
