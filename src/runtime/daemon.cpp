@@ -366,9 +366,10 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now, FrameRecord& rec)
   const bool ok = result_.ok();
   (ok ? features_ok_ : features_missing_).fetch_add(1, std::memory_order_relaxed);
   rec.feature = ok;
+  const geometry::Vec3 point_e = ok ? geometry::Vec3(config_.sensor.hand_eye * result_.seam.xyz) : geometry::Vec3::Zero();
   if (ok) {
     rec.pixel = result_.seam.uv;
-    rec.point_e = config_.sensor.hand_eye * result_.seam.xyz;
+    rec.point_e = point_e;
   }
 
   const TrackerState st = state_.get().state;
@@ -407,7 +408,7 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now, FrameRecord& rec)
   if (ok) {
     f.valid = true;
     f.pixel = result_.seam.uv;
-    f.point_ee = config_.sensor.hand_eye * result_.seam.xyz;
+    f.point_ee = point_e;
     missing_ = 0;
   } else if (++missing_ >= live_.hold_after_missing) {
     transition(TrackerState::hold, StateReason::feature_lost, now);
