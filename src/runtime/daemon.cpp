@@ -52,14 +52,8 @@ void Daemon::start() {
   pipeline_ = std::make_unique<vision::Pipeline>(config_.vision, config_.sensor);
   result_ = pipeline_->make_result();
 
-  live_.servo = config_.control.servo;
-  const double fps = config_.capture.fps > 0 ? config_.capture.fps : 25.0;
-  live_.servo.period_s = 1.0 / fps;
-  live_.limits = config_.control.limits;
-  live_.hold_after_missing = config_.control.hold_after_missing;
-  status_live_ = live_;
-  servo_ = std::make_unique<control::HybridServo>(config_.sensor.model(), live_.servo);
-  gate_.set_limits(live_.limits);
+  step_ = std::make_unique<FrameStep>(config_);
+  status_live_ = step_->live();
 
   client_ = std::make_unique<robot::RobotClient>(robot::make_channel(config_.robot),
                                                  robot::client_options(config_.robot), &rio_log_);
@@ -253,9 +247,7 @@ void Daemon::servo_loop() noexcept {
     while (operator_queue_.try_pop(op)) apply_operator(op, now);
     LiveSettings ls;
     if (live_box_.read(ls)) {
-      live_ = ls;
-      servo_->set_settings(live_.servo);
-      gate_.set_limits(live_.limits);
+      step_->set_live(ls);
       servo_log_.info("live settings applied");
     }
     RobotSnapshot rs;
@@ -295,22 +287,16 @@ void Daemon::apply_operator(OperatorCommand c, std::int64_t now) noexcept {
   const TrackerState st = state_.get().state;
   switch (c) {
     case OperatorCommand::teach:
-      teach_count_ = 0;
-      teach_sum_.setZero();
+      step_->begin_teach();
       transition(TrackerState::teach, StateReason::operator_request, now);
       break;
     case OperatorCommand::start:
     case OperatorCommand::resume:
-      if (!servo_->taught()) {
+      // A start clears the servo's history; a resume from a hold keeps it.
+      if (!step_->begin_tracking(c == OperatorCommand::start || st == TrackerState::idle)) {
         transition(st, StateReason::not_taught, now);
         break;
       }
-      if (c == OperatorCommand::start || st == TrackerState::idle) {
-        servo_->reset();
-        gate_.reset();
-      }
-      missing_ = 0;
-      have_last_pose_ = false;
       {
         RobotCommand release;
         release.seq = ++command_seq_;
@@ -363,88 +349,54 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now, FrameRecord& rec)
   pipeline_->process(view, result_);
   const std::int64_t t1 = mono_ns();
   vision_hist_.record(t1 - t0);
-  const bool ok = result_.ok();
-  (ok ? features_ok_ : features_missing_).fetch_add(1, std::memory_order_relaxed);
-  rec.feature = ok;
-  const geometry::Vec3 point_e = ok ? geometry::Vec3(config_.sensor.hand_eye * result_.seam.xyz) : geometry::Vec3::Zero();
-  if (ok) {
-    rec.pixel = result_.seam.uv;
-    rec.point_e = point_e;
+  FrameInput in;
+  in.state = state_.get().state;
+  in.feature = result_.ok();
+  (in.feature ? features_ok_ : features_missing_).fetch_add(1, std::memory_order_relaxed);
+  if (in.feature) {
+    in.pixel = result_.seam.uv;
+    in.point_e = config_.sensor.hand_eye * result_.seam.xyz;
   }
+  in.have_pose = robot_.have_pose;
+  in.w_T_e = robot_.w_T_e;
+  rec.feature = in.feature;
+  rec.pixel = in.pixel;
+  rec.point_e = in.point_e;
 
-  const TrackerState st = state_.get().state;
-  if (st == TrackerState::teach) {
-    if (ok) {
-      const geometry::Vec2 uv = result_.seam.uv;
-      if (teach_count_ == 0) teach_min_ = teach_max_ = uv;
-      teach_min_ = teach_min_.cwiseMin(uv);
-      teach_max_ = teach_max_.cwiseMax(uv);
-      teach_sum_ += uv;
-      ++teach_count_;
-      if ((teach_max_ - teach_min_).maxCoeff() > config_.control.teach_max_spread_px) {
-        transition(TrackerState::idle, StateReason::teach_failed, now);
-      } else if (teach_count_ >= config_.control.teach_frames) {
-        servo_->teach(teach_sum_ / teach_count_);
-        published_.desired_u.store(servo_->desired_pixel().x(), std::memory_order_relaxed);
-        published_.desired_v.store(servo_->desired_pixel().y(), std::memory_order_relaxed);
-        published_.taught.store(true, std::memory_order_release);
-        servo_log_.info("taught desired image point ({}, {})", servo_->desired_pixel().x(),
-                        servo_->desired_pixel().y());
-        transition(TrackerState::idle, StateReason::taught, now);
-      }
+  const FrameOutcome out = step_->decide(in);
+  step_->record(out, rec);
+  if (out.stepped) {
+    last_error_px_.store(out.step.error_px.norm(), std::memory_order_relaxed);
+    last_error_mm_.store(out.step.error_mm.norm(), std::memory_order_relaxed);
+    if (out.verdict != control::SafetyVerdict::ok) {
+      limit_events_.fetch_add(1, std::memory_order_relaxed);
+      servo_log_.warn("safety: {}", control::to_string(out.verdict));
     }
-    return;
   }
-  if (st != TrackerState::tracking) return;
-
-  // Executed motion since the last frame, from the robot's reported pose.
-  geometry::Pose executed = geometry::Pose::Identity();
-  if (robot_.have_pose) {
-    if (have_last_pose_) executed = last_pose_.inverse() * robot_.w_T_e;
-    last_pose_ = robot_.w_T_e;
-    have_last_pose_ = true;
-  }
-  control::Feature f;
-  if (ok) {
-    f.valid = true;
-    f.pixel = result_.seam.uv;
-    f.point_ee = point_e;
-    missing_ = 0;
-  } else if (++missing_ >= live_.hold_after_missing) {
-    transition(TrackerState::hold, StateReason::feature_lost, now);
-    return;
-  }
-  control::StepResult step = servo_->step(f, executed, robot_.w_T_e);
-  rec.stepped = true;
-  rec.step_status = std::uint8_t(step.status);
-  rec.error_px = step.error_px;
-  rec.error_mm = step.error_mm;
-  last_error_px_.store(step.error_px.norm(), std::memory_order_relaxed);
-  last_error_mm_.store(step.error_mm.norm(), std::memory_order_relaxed);
-  const geometry::Vec3 torch = robot_.w_T_e * live_.servo.torch_tcp;
-  const control::SafetyVerdict v =
-      gate_.check(step.move, step.correction, live_.servo.period_s, torch, robot_.w_T_e.linear());
-  rec.verdict = std::uint8_t(v);
-  if (v != control::SafetyVerdict::ok) {
-    limit_events_.fetch_add(1, std::memory_order_relaxed);
-    servo_log_.warn("safety: {}", control::to_string(v));
-  }
-  if (control::is_hold(v)) {
-    transition(TrackerState::hold, StateReason::limit, now);
-    return;
+  switch (out.decision) {
+    case FrameDecision::none:
+    case FrameDecision::teaching: return;
+    case FrameDecision::teach_failed: transition(TrackerState::idle, StateReason::teach_failed, now); return;
+    case FrameDecision::taught: {
+      const geometry::Vec2& px = step_->servo().desired_pixel();
+      published_.desired_u.store(px.x(), std::memory_order_relaxed);
+      published_.desired_v.store(px.y(), std::memory_order_relaxed);
+      published_.taught.store(true, std::memory_order_release);
+      servo_log_.info("taught desired image point ({}, {})", px.x(), px.y());
+      transition(TrackerState::idle, StateReason::taught, now);
+      return;
+    }
+    case FrameDecision::hold_feature_lost: transition(TrackerState::hold, StateReason::feature_lost, now); return;
+    case FrameDecision::hold_limit: transition(TrackerState::hold, StateReason::limit, now); return;
+    case FrameDecision::command: break;
   }
   RobotCommand c;
   c.seq = ++command_seq_;
   c.move_valid = true;
-  c.move = step.move;
-  // Finish the step well within one frame period (the controller refuses a move
-  // while one runs), never slower than the weld speed.
-  c.speed_mm_s = std::max(live_.servo.speed_mm_s, 1.5 * step.move.translation.norm() / live_.servo.period_s);
+  c.move = out.move;
+  c.speed_mm_s = out.speed_mm_s;
   c.frame_ts_ns = d.timestamp_ns;
   command_box_.write(c);
-  rec.commanded = true;
-  rec.move = c.move;
-  rec.speed_mm_s = c.speed_mm_s;
   commands_.fetch_add(1, std::memory_order_relaxed);
   const std::int64_t t2 = mono_ns();
   control_hist_.record(t2 - t1);

@@ -69,12 +69,17 @@ json pose(const geometry::Pose& p) {
   const geometry::Vec3 rpy = geometry::rpy_from_rotation(p.linear()) * (180 / M_PI);
   return json{vec(p.translation()), vec(rpy)};
 }
+geometry::Vec2 vec2(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
+geometry::Vec3 vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+geometry::Pose pose(const json& j) { return geometry::pose_from_xyz_rpy(vec3(j.at(0)), vec3(j.at(1)) * (M_PI / 180)); }
 }  // namespace
 
 json Recorder::to_json(const FrameRecord& r) {
   json j = {{"seq", r.sequence}, {"frame_ns", r.frame_ns}, {"done_ns", r.done_ns}, {"state", to_string(r.state)},
             {"feature", r.feature}};
   if (r.feature) j["pixel"] = vec(r.pixel), j["point_e"] = vec(r.point_e);
+  j["decision"] = to_string(r.decision);
+  j["events"] = {{"teach", r.events.teach}, {"track", r.events.track}, {"reset", r.events.reset}};
   if (r.stepped)
     j["step"] = {{"status", r.step_status}, {"verdict", r.verdict}, {"error_px", vec(r.error_px)},
                  {"error_mm", vec(r.error_mm)}};
@@ -87,6 +92,43 @@ json Recorder::to_json(const FrameRecord& r) {
     j["truth"] = {{"w_xyz_rpy_deg", pose(r.true_w_T_e)}, {"seam_in_view", r.true_seam_in_view},
                   {"seam_w", vec(r.true_seam_w)}, {"seam_px", vec(r.true_seam_px)}, {"seam_s", r.true_seam_s}};
   return j;
+}
+
+// What a replay needs back: the frame, its state and feature, the robot state,
+// the decision and the command. Recordings older than the decision carry no
+// decision and no events (events.track stays 0: the replay infers them).
+FrameRecord Recorder::from_json(const json& j) {
+  FrameRecord r;
+  r.sequence = j.at("seq").get<std::uint32_t>();
+  r.frame_ns = j.value("frame_ns", std::int64_t(0));
+  const std::string state = j.at("state").get<std::string>();
+  bool known = false;
+  for (TrackerState s : {TrackerState::idle, TrackerState::teach, TrackerState::tracking, TrackerState::hold,
+                         TrackerState::fault})
+    if (state == to_string(s)) r.state = s, known = true;
+  if (!known) throw Error("state: '" + state + "': not a tracker state");
+  r.feature = j.at("feature").get<bool>();
+  if (r.feature) r.pixel = vec2(j.at("pixel")), r.point_e = vec3(j.at("point_e"));
+  if (j.contains("decision") && !parse_frame_decision(j["decision"].get<std::string>(), r.decision))
+    throw Error("decision: '" + j["decision"].get<std::string>() + "': not a frame decision");
+  if (const auto e = j.find("events"); e != j.end())
+    r.events = {e->at("teach").get<std::uint32_t>(), e->at("track").get<std::uint32_t>(), e->at("reset").get<std::uint32_t>()};
+  if (const auto st = j.find("step"); st != j.end()) {
+    r.stepped = true;
+    r.step_status = st->at("status").get<std::uint8_t>();
+    r.verdict = st->at("verdict").get<std::uint8_t>();
+  }
+  if (const auto c = j.find("command"); c != j.end()) {
+    r.commanded = true;
+    r.move.translation = vec3(c->at("translation"));
+    r.move.rotation = vec3(c->at("rotation"));
+    r.speed_mm_s = c->at("speed_mm_s").get<double>();
+  }
+  const json& rob = j.at("robot");
+  r.have_pose = rob.at("have_pose").get<bool>();
+  if (r.have_pose) r.w_T_e = pose(rob.at("w_xyz_rpy_deg"));
+  r.link = rob.value("link", std::uint8_t(0));
+  return r;
 }
 
 void Recorder::add(const FrameRecord& r) {

@@ -1,5 +1,6 @@
 #include "seamtrack/runtime/sim_cell.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +40,7 @@ SimCell::SimCell(SimCellOptions options) : options_(std::move(options)) {
     cv::Mat img(height_, width_, CV_8UC1);
     for (int k = 0; k < options_.frames; ++k) {
       renderer.render_frame(std::uint64_t(k), {img.data, img.cols, img.rows, std::ptrdiff_t(img.step)}, gt);
+      if (std::find(options_.blank_frames.begin(), options_.blank_frames.end(), k) != options_.blank_frames.end()) img.setTo(0);
       const fs::path file = frames / ("frame" + std::to_string(k) + ".png");
       if (!cv::imwrite(file.string(), img)) throw Error("sim cell: cannot write " + file.string());
     }
@@ -56,7 +58,8 @@ SimCell::SimCell(SimCellOptions options) : options_(std::move(options)) {
   config::Config cfg = config::parse_config(yaml, "sim cell config");
   if (cfg.sensor.width != width_ || cfg.sensor.height != height_)
     throw Error("sim cell: the scene's sensor is not the daemon's");
-  daemon_ = std::make_unique<Daemon>(std::move(cfg), DaemonOptions{});
+  daemon_ = std::make_unique<Daemon>(std::move(cfg), options_.daemon);
+  daemon_->set_frame_tap(options_.frame_tap);
   daemon_->start();
 }
 

@@ -20,11 +20,10 @@
 #include "seamtrack/capture/frame_source.hpp"
 #include "seamtrack/capture/pose_cell.hpp"
 #include "seamtrack/config/config.hpp"
-#include "seamtrack/control/hybrid_servo.hpp"
-#include "seamtrack/control/safety.hpp"
 #include "seamtrack/log/rt_log.hpp"
 #include "seamtrack/robot/client.hpp"
 #include "seamtrack/runtime/frame_record.hpp"
+#include "seamtrack/runtime/frame_step.hpp"
 #include "seamtrack/runtime/frame_ring.hpp"
 #include "seamtrack/runtime/histogram.hpp"
 #include "seamtrack/runtime/mailbox.hpp"
@@ -63,13 +62,6 @@ struct RobotSnapshot {
   bool held = false;
   bool alarm = false;
   std::uint64_t moves_ok = 0, moves_failed = 0;
-};
-
-// Live-tunable settings, swapped in by the servo at a frame boundary.
-struct LiveSettings {
-  control::ServoSettings servo;
-  control::SafetyLimits limits;
-  int hold_after_missing = 10;
 };
 
 // Takes a copy of some frames' pixels on the servo thread for a non-RT writer
@@ -117,6 +109,7 @@ public:
   // The simulator source, when capture.source is sim (its truth, its renderer).
   const capture::SimSource* sim_source() const noexcept { return sim_source_; }
   nlohmann::json stats() const { return stats_json(); }
+  const config::Config& config() const noexcept { return config_; }
 
 private:
   void capture_loop() noexcept;
@@ -146,8 +139,7 @@ private:
 
   std::unique_ptr<vision::Pipeline> pipeline_;
   vision::FrameResult result_;
-  std::unique_ptr<control::HybridServo> servo_;
-  control::SafetyGate gate_{control::SafetyLimits{}};
+  std::unique_ptr<FrameStep> step_;  // the per-frame decision (servo thread)
 
   std::unique_ptr<robot::RobotClient> client_;
 
@@ -180,14 +172,8 @@ private:
   LiveSettings status_live_{};
 
   // Servo-thread state.
-  LiveSettings live_{};
   RobotSnapshot robot_{};
-  geometry::Pose last_pose_ = geometry::Pose::Identity();
-  bool have_last_pose_ = false;
   std::uint64_t command_seq_ = 0;
-  int missing_ = 0;
-  int teach_count_ = 0;
-  geometry::Vec2 teach_sum_ = geometry::Vec2::Zero(), teach_min_, teach_max_;
   std::int64_t last_frame_ns_ = 0, last_wake_ns_ = 0;
 
   // Statistics (written by the real-time threads, read by status).

@@ -8,6 +8,7 @@
 
 #include "seamtrack/control/move.hpp"
 #include "seamtrack/geometry/types.hpp"
+#include "seamtrack/runtime/frame_step.hpp"
 #include "seamtrack/runtime/tracker_state.hpp"
 
 namespace seamtrack::runtime {
@@ -21,6 +22,9 @@ struct FrameRecord {
   bool feature = false;
   geometry::Vec2 pixel = geometry::Vec2::Zero();   // seam point (u, v)
   geometry::Vec3 point_e = geometry::Vec3::Zero(); // end-effector frame, mm
+  // The frame's decision (FrameStep) and the operator events it had seen.
+  FrameDecision decision = FrameDecision::none;
+  StepEvents events;
   // Control (tracking frames only).
   bool stepped = false;
   std::uint8_t step_status = 0;     // control::StepStatus

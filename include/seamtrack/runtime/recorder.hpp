@@ -35,6 +35,7 @@ public:
   nlohmann::json summary() const;
 
   static nlohmann::json to_json(const FrameRecord& r);
+  static FrameRecord from_json(const nlohmann::json& j);  // throws Error or json's exceptions
 
 private:
   config::RecordConfig config_;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +33,9 @@ struct SimCellOptions {
       "motion: {speed: 10, fps: 25, start: 20}\n";
   int frames = 50;                                   // replay: rendered once, replayed in a loop
   std::string extra_yaml;                            // more daemon config (top-level keys not set here)
+  std::vector<int> blank_frames;                     // replay: these frames black (no feature)
+  DaemonOptions daemon;                              // e.g. record_frames
+  FrameTap* frame_tap = nullptr;                     // handed to the daemon before it starts
 };
 
 class SimCell {
