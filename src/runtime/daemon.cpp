@@ -359,12 +359,9 @@ void Daemon::servo_frame(const FrameDesc& d, std::int64_t now, FrameRecord& rec)
   }
   in.have_pose = robot_.have_pose;
   in.w_T_e = robot_.w_T_e;
-  rec.feature = in.feature;
-  rec.pixel = in.pixel;
-  rec.point_e = in.point_e;
 
   const FrameOutcome out = step_->decide(in);
-  step_->record(out, rec);
+  step_->record(in, out, rec);
   if (out.stepped) {
     last_error_px_.store(out.step.error_px.norm(), std::memory_order_relaxed);
     last_error_mm_.store(out.step.error_mm.norm(), std::memory_order_relaxed);

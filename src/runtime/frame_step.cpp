@@ -1,6 +1,7 @@
 #include "seamtrack/runtime/frame_step.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 #include "seamtrack/config/config.hpp"
 #include "seamtrack/runtime/frame_record.hpp"
@@ -8,29 +9,20 @@
 namespace seamtrack::runtime {
 
 namespace {
-constexpr FrameDecision kDecisions[] = {FrameDecision::none,         FrameDecision::teaching,
-                                        FrameDecision::taught,       FrameDecision::teach_failed,
-                                        FrameDecision::command,      FrameDecision::hold_feature_lost,
-                                        FrameDecision::hold_limit};
+// Indexed by FrameDecision: the names records.jsonl carries.
+constexpr std::string_view kDecisionNames[] = {"none",    "teaching",          "taught",    "teach_failed",
+                                               "command", "hold_feature_lost", "hold_limit"};
 }  // namespace
 
 const char* to_string(FrameDecision d) noexcept {
-  switch (d) {
-    case FrameDecision::none: return "none";
-    case FrameDecision::teaching: return "teaching";
-    case FrameDecision::taught: return "taught";
-    case FrameDecision::teach_failed: return "teach_failed";
-    case FrameDecision::command: return "command";
-    case FrameDecision::hold_feature_lost: return "hold_feature_lost";
-    case FrameDecision::hold_limit: return "hold_limit";
-  }
-  return "unknown";
+  const auto i = std::size_t(d);
+  return i < std::size(kDecisionNames) ? kDecisionNames[i].data() : "unknown";
 }
 
 bool parse_frame_decision(std::string_view s, FrameDecision& out) noexcept {
-  for (FrameDecision d : kDecisions)
-    if (s == to_string(d)) {
-      out = d;
+  for (std::size_t i = 0; i < std::size(kDecisionNames); ++i)
+    if (s == kDecisionNames[i]) {
+      out = FrameDecision(i);
       return true;
     }
   return false;
@@ -130,7 +122,10 @@ FrameOutcome FrameStep::decide(const FrameInput& in) noexcept {
   return out;
 }
 
-void FrameStep::record(const FrameOutcome& o, FrameRecord& rec) const noexcept {
+void FrameStep::record(const FrameInput& in, const FrameOutcome& o, FrameRecord& rec) const noexcept {
+  rec.feature = in.feature;
+  rec.pixel = in.pixel;
+  rec.point_e = in.point_e;
   rec.decision = o.decision;
   rec.events = events_;
   rec.stepped = o.stepped;
@@ -141,6 +136,10 @@ void FrameStep::record(const FrameOutcome& o, FrameRecord& rec) const noexcept {
   rec.commanded = o.decision == FrameDecision::command;
   rec.move = rec.commanded ? o.move : control::Move{};
   rec.speed_mm_s = rec.commanded ? o.speed_mm_s : 0;
+}
+
+FrameInput FrameStep::input_of(const FrameRecord& rec) noexcept {
+  return {rec.state, rec.feature, rec.pixel, rec.point_e, rec.have_pose, rec.w_T_e};
 }
 
 }  // namespace seamtrack::runtime

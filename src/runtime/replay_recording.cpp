@@ -47,18 +47,8 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
       throw Error(records_path.string() + ":" + std::to_string(lineno) + ": " + e.what());
     }
     ++records;
-    // The replayed frame: the recorded frame and robot state, everything else anew.
-    FrameRecord rep;
-    rep.sequence = rec.sequence;
-    rep.frame_ns = rec.frame_ns;
-    rep.state = rec.state;
-    rep.have_pose = rec.have_pose;
-    rep.w_T_e = rec.w_T_e;
-    rep.link = rec.link;
-    rep.feature = rec.feature;
-    rep.pixel = rec.pixel;
-    rep.point_e = rec.point_e;
     // Vision again on the frames that were kept.
+    FrameInput fin = FrameStep::input_of(rec);
     char name[64];
     std::snprintf(name, sizeof name, "frame_%08u.png", rec.sequence);
     const fs::path png = fs::path(dir) / "frames" / name;
@@ -67,10 +57,10 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
       if (!img.empty()) {
         pipeline.process(img, result);
         ++reprocessed;
-        rep.feature = result.ok();
-        rep.pixel = rep.feature ? result.seam.uv : geometry::Vec2::Zero();
-        rep.point_e = rep.feature ? geometry::Vec3(cfg.sensor.hand_eye * result.seam.xyz) : geometry::Vec3::Zero();
-        if (rep.feature && rec.feature) max_px = std::max(max_px, (rep.pixel - rec.pixel).norm());
+        fin.feature = result.ok();
+        fin.pixel = fin.feature ? result.seam.uv : geometry::Vec2::Zero();
+        fin.point_e = fin.feature ? geometry::Vec3(cfg.sensor.hand_eye * result.seam.xyz) : geometry::Vec3::Zero();
+        if (fin.feature && rec.feature) max_px = std::max(max_px, (fin.pixel - rec.pixel).norm());
       }
     }
     // The operator's teach / start / resume where the daemon applied them.
@@ -78,15 +68,9 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
     if (rec.events.track != applied.track) step.begin_tracking(rec.events.reset != applied.reset);
     applied = rec.events;
 
-    FrameInput fin;
-    fin.state = rep.state;
-    fin.feature = rep.feature;
-    fin.pixel = rep.pixel;
-    fin.point_e = rep.point_e;
-    fin.have_pose = rep.have_pose;
-    fin.w_T_e = rep.w_T_e;
     const FrameOutcome o = step.decide(fin);
-    step.record(o, rep);
+    FrameRecord rep = rec;  // the recorded frame, robot state and truth; feature and decision replayed
+    step.record(fin, o, rep);
     stepped += o.stepped;
     commands += rep.commanded;
     holds_replayed += is_hold(rep.decision);

@@ -90,8 +90,10 @@ public:
 
   const control::HybridServo& servo() const noexcept { return servo_; }
   const StepEvents& events() const noexcept { return events_; }
-  // The decision's part of a frame record (decision, step, verdict, command, events).
-  void record(const FrameOutcome& o, FrameRecord& rec) const noexcept;
+  // The frame's feature and decision into its record (decision, step, verdict,
+  // command, events); and a recorded frame back as the step's input.
+  void record(const FrameInput& in, const FrameOutcome& o, FrameRecord& rec) const noexcept;
+  static FrameInput input_of(const FrameRecord& rec) noexcept;
 
 private:
   control::HybridServo servo_;
