@@ -7,3 +7,4 @@ seamtrack_test(robot_alloc_tests SOURCES alloc_test.cpp DEPS seamtrack_alloc_cou
 # The replaced operator new/delete pair malloc/free; GCC cannot see that they match.
 set_property(SOURCE alloc_test.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 seamtrack_test(robot_sim_tests SOURCES sim_model_test.cpp DEPS seamtrack_robot seamtrack_geometry LABELS robot)
+seamtrack_test(robot_client_tests SOURCES client_test.cpp DEPS seamtrack_robot LABELS robot)

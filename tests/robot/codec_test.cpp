@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seamtrack/robot/bsc.hpp"
@@ -46,6 +47,62 @@ TEST(Hses, WorkedMoveRequestIsByteExact) {
   EXPECT_DOUBLE_EQ(back.d[0], 1.0);
   EXPECT_DOUBLE_EQ(back.d[2], -0.5);
   EXPECT_DOUBLE_EQ(back.speed_mm_s, 10.0);
+}
+
+// The other requests, literally: header per §1.2-1.3, sub-header and data per §1.6-1.10.
+TEST(Hses, ControlRequestsAreByteExact) {
+  auto header = [](int data_size, int id, std::initializer_list<int> sub) {
+    auto v = bytes({0x59, 0x45, 0x52, 0x43, 0x20, 0x00, data_size, 0x00, 0x03, 0x01, 0x00, id, 0, 0, 0, 0});
+    for (int i = 0; i < 8; ++i) v.push_back(0x39);
+    for (int b : sub) v.push_back(std::uint8_t(b));
+    return v;
+  };
+  auto plus = [](std::vector<std::uint8_t> v, std::initializer_list<int> d) {
+    for (int b : d) v.push_back(std::uint8_t(b));
+    return v;
+  };
+  std::uint8_t buf[hses::kMaxDatagram];
+  auto got = [&](std::size_t n) { return std::vector<std::uint8_t>(buf, buf + n); };
+  // 0x72 status: instance 1, attribute 0, Get_Attribute_All, no data.
+  EXPECT_EQ(got(hses::encode_status_read(buf, 2)), header(0, 2, {0x72, 0x00, 0x01, 0x00, 0x00, 0x01, 0x00, 0x00}));
+  // 0x75 position: instance 101 (R1 Cartesian), attribute 0, service 0x01.
+  EXPECT_EQ(got(hses::encode_position_read(buf, 3)), header(0, 3, {0x75, 0x00, 0x65, 0x00, 0x00, 0x01, 0x00, 0x00}));
+  // 0x83 hold (instance 1) / servo (instance 2), attribute 1, Set_Attribute_Single, 1 = on, 2 = off.
+  EXPECT_EQ(got(hses::encode_switch(buf, 4, hses::kHoldInstance, true)),
+            plus(header(4, 4, {0x83, 0x00, 0x01, 0x00, 0x01, 0x10, 0x00, 0x00}), {1, 0, 0, 0}));
+  EXPECT_EQ(got(hses::encode_switch(buf, 5, hses::kServoInstance, false)),
+            plus(header(4, 5, {0x83, 0x00, 0x02, 0x00, 0x01, 0x10, 0x00, 0x00}), {2, 0, 0, 0}));
+  // 0x82 alarm reset: instance 1, attribute 1, service 0x10, data 1.
+  EXPECT_EQ(got(hses::encode_alarm_reset(buf, 6)),
+            plus(header(4, 6, {0x82, 0x00, 0x01, 0x00, 0x01, 0x10, 0x00, 0x00}), {1, 0, 0, 0}));
+}
+
+// Move body words other than the worked example's: frames 16/18/19, rotations in
+// 0.0001 deg, tool (word 16) and user frame (word 17).
+TEST(Hses, MoveBodyFramesToolAndRotation) {
+  std::uint8_t buf[hses::kMaxDatagram];
+  auto word = [&](int w) { return hses::get_i32(buf + hses::kHeaderSize + 4 * (w - 1)); };
+  Move m = example_move();
+  m.frame = Frame::base;
+  ASSERT_EQ(hses::encode_move(buf, 1, m), 136u);
+  EXPECT_EQ(word(5), 16);
+  m.frame = Frame::tool;
+  m.tool = 2;
+  m.d[3] = 0.5 * 3.14159265358979323846 / 180.0;   // +0.5 deg
+  m.d[5] = -1.25 * 3.14159265358979323846 / 180.0;  // -1.25 deg
+  hses::encode_move(buf, 1, m);
+  EXPECT_EQ(word(5), 19);
+  EXPECT_EQ(word(9), 5000);
+  EXPECT_EQ(word(10), 0);
+  EXPECT_EQ(word(11), -12500);
+  EXPECT_EQ(word(16), 2);
+  EXPECT_EQ(word(17), 0);
+  m.frame = Frame::user;
+  m.user_frame = 3;
+  hses::encode_move(buf, 1, m);
+  EXPECT_EQ(word(5), 18);
+  EXPECT_EQ(word(17), 3);
+  for (int w = 18; w <= 26; ++w) EXPECT_EQ(word(w), 0) << "word " << w;
 }
 
 TEST(Hses, WorkedAnswerDecodes) {
@@ -121,6 +178,45 @@ TEST(HostCtrl, ImovDataLineMatchesTheNotes) {
   EXPECT_EQ(hostctrl::format_data(buf, hostctrl::Command::imov, a), hostctrl::kUnsupported);
 }
 
+// §2.2: every other command's request line and data, and the serial bodies (§3.3).
+TEST(HostCtrl, CommandLinesMatchTheNotes) {
+  char data[256], line[64];
+  auto both = [&](hostctrl::Command c, const hostctrl::CommandArgs& a) {
+    const std::size_t n = hostctrl::format_data(data, c, a);
+    return std::string(line, hostctrl::format_request(line, c, n)) + std::string(data, n);
+  };
+  hostctrl::CommandArgs a;
+  EXPECT_EQ(both(hostctrl::Command::rstats, a), "HOSTCTRL_REQUEST RSTATS 0\r\n");
+  EXPECT_EQ(both(hostctrl::Command::reset, a), "HOSTCTRL_REQUEST RESET 0\r\n");
+  EXPECT_EQ(both(hostctrl::Command::rposc, a), "HOSTCTRL_REQUEST RPOSC 4\r\n0,0\r");
+  a.on = true;
+  EXPECT_EQ(both(hostctrl::Command::svon, a), "HOSTCTRL_REQUEST SVON 2\r\n1\r");
+  EXPECT_EQ(both(hostctrl::Command::hold, a), "HOSTCTRL_REQUEST HOLD 2\r\n1\r");
+  a.on = false;
+  EXPECT_EQ(both(hostctrl::Command::hold, a), "HOSTCTRL_REQUEST HOLD 2\r\n0\r");
+  EXPECT_EQ(std::string(line, hostctrl::format_connect(line, 0)), "CONNECT Robot_access\r\n");
+  // coord: 0 base, 1 robot, 2.. user frames 1..
+  a.move = example_move();
+  a.move.frame = Frame::base;
+  EXPECT_EQ(std::string(data, hostctrl::format_data(data, hostctrl::Command::imov, a)).substr(0, 9), "0,10.0,0,");
+  a.move.frame = Frame::user;
+  a.move.user_frame = 3;
+  EXPECT_EQ(std::string(data, hostctrl::format_data(data, hostctrl::Command::imov, a)).substr(0, 9), "0,10.0,4,");
+  a.move.frame = Frame::robot;
+  a.move.d[5] = 1.25 * 3.14159265358979323846 / 180.0;
+  a.move.tool = 5;
+  EXPECT_EQ(std::string(data, hostctrl::format_data(data, hostctrl::Command::imov, a)),
+            "0,10.0,1,1.000,0.000,-0.500,0.00,0.00,1.25,0,5,0,0,0,0,0,0\r");
+  // Serial bodies carry the same command text.
+  a = {};
+  EXPECT_EQ(std::string(data, hostctrl::format_serial_body(data, hostctrl::Command::rstats, a)), "RSTATS\r");
+  a.on = true;
+  EXPECT_EQ(std::string(data, hostctrl::format_serial_body(data, hostctrl::Command::hold, a)), "HOLD 1\r");
+  a.move = example_move();
+  EXPECT_EQ(std::string(data, hostctrl::format_serial_body(data, hostctrl::Command::imov, a)),
+            "IMOV 0,10.0,1,1.000,0.000,-0.500,0.00,0.00,0.00,0,0,0,0,0,0,0,0\r");
+}
+
 TEST(HostCtrl, RepliesParse) {
   auto r = hostctrl::parse_reply("ERROR: IMOV is not successful(2010).");
   EXPECT_EQ(r.kind, hostctrl::ReplyKind::error);
@@ -166,6 +262,11 @@ TEST(Bsc, WorkedImovBlockAndBcc) {
   std::uint8_t buf[bsc::kMaxBlock];
   const std::size_t n = bsc::encode_block(buf, "01,000", text, true);
   ASSERT_EQ(n, 1 + 6 + 1 + text.size() + 1 + 2);
+  // The notes' worked block, every byte: 01 '01,000' 02 'IMOV ...\r' 03 21 0D.
+  std::vector<std::uint8_t> want = bytes({0x01, '0', '1', ',', '0', '0', '0', 0x02});
+  for (char c : text) want.push_back(std::uint8_t(c));
+  for (int b : {0x03, 0x21, 0x0D}) want.push_back(std::uint8_t(b));
+  EXPECT_EQ(std::vector<std::uint8_t>(buf, buf + n), want);
   EXPECT_EQ(buf[0], 0x01);
   EXPECT_EQ(std::string(reinterpret_cast<char*>(buf + 1), 6), "01,000");
   EXPECT_EQ(buf[7], 0x02);
@@ -247,6 +348,69 @@ TEST(Bsc, LinkDeliversOnceDespiteLostAcks) {
     EXPECT_EQ(host.send_state(), bsc::Link::SendState::delivered) << "drop every " << drop;
     EXPECT_EQ(delivered, 1) << "drop every " << drop;
   }
+}
+
+// §3.2-3.3 on the wire, byte for byte: a 600-byte text goes as blocks of 256 + 256 + 88
+// (SOH header on the first, ETB, ETB, ETX), ACK0 to ENQ then ACK1/ACK0/ACK1, EOT; a
+// NAK makes the sender repeat the block, and the receiver delivers the text once.
+TEST(Bsc, MultiBlockTransmissionOnTheWire) {
+  struct Tap : bsc::Link::Io {
+    std::vector<std::uint8_t> q, all;
+    void write(std::span<const std::uint8_t> b) noexcept override {
+      q.insert(q.end(), b.begin(), b.end());
+      all.insert(all.end(), b.begin(), b.end());
+    }
+  };
+  Tap to_ctrl, to_host;
+  const bsc::LinkTimers t{std::chrono::milliseconds(10), std::chrono::milliseconds(100), 10, 3};
+  bsc::Link host(to_ctrl, t, true), ctrl(to_host, t, false);
+  std::string text;
+  for (int i = 0; i < 600; ++i) text.push_back(char('A' + i % 26));
+  TimePoint now{};
+  ASSERT_TRUE(host.send("01,000", text, now));
+  bool spoiled = false;
+  std::string got;
+  int delivered = 0;
+  for (int step = 0; step < 20; ++step) {  // plenty: every step moves one element each way
+    auto a = std::exchange(to_ctrl.q, {});
+    // Spoil the second block once (one bit of its text): the controller must NAK it.
+    if (!spoiled && a.size() > 200 && a[0] == bsc::ch::STX) {
+      a[10] ^= 0x01;
+      spoiled = true;
+    }
+    ctrl.on_bytes(a, now);
+    std::string_view h, x;
+    while (ctrl.take_message(h, x)) {
+      ++delivered;
+      EXPECT_EQ(h, "01,000");
+      got = x;
+    }
+    host.on_bytes(std::exchange(to_host.q, {}), now);
+  }
+  ASSERT_TRUE(spoiled);
+  EXPECT_EQ(host.send_state(), bsc::Link::SendState::delivered);
+  EXPECT_EQ(delivered, 1);
+  EXPECT_EQ(got, text);
+  EXPECT_EQ(ctrl.counters().naks_sent, 1u);
+  EXPECT_EQ(host.counters().text_retries, 1u);
+
+  std::uint8_t b[bsc::kMaxBlock];
+  std::vector<std::uint8_t> want_host = {bsc::ch::ENQ};
+  auto block = [&](std::string_view header, std::string_view x, bool last) {
+    const std::size_t n = bsc::encode_block(b, header, x, last);
+    want_host.insert(want_host.end(), b, b + n);
+  };
+  block("01,000", std::string_view(text).substr(0, 256), false);
+  block("", std::string_view(text).substr(256, 256), false);
+  block("", std::string_view(text).substr(256, 256), false);  // again after the NAK
+  block("", std::string_view(text).substr(512), true);
+  want_host.push_back(bsc::ch::EOT);
+  EXPECT_EQ(to_ctrl.all, want_host);
+  EXPECT_EQ(want_host[1], bsc::ch::SOH);
+  EXPECT_EQ(want_host[1 + 1 + 6 + 1 + 256], bsc::ch::ETB);
+  EXPECT_EQ(want_host.size(), 1u + (1 + 6 + 1 + 256 + 3) + 2 * (1 + 256 + 3) + (1 + 88 + 3) + 1);
+  const std::vector<std::uint8_t> want_ctrl = {0x10, 0x30, 0x10, 0x31, bsc::ch::NAK, 0x10, 0x30, 0x10, 0x31};
+  EXPECT_EQ(to_host.all, want_ctrl);
 }
 
 TEST(Can, CrcAndMoveRoundTrip) {

@@ -126,9 +126,14 @@ TEST_P(PerTransport, LossAndCorruptionNeverDoubleOrSilentlyLoseAMove) {
   // Most moves still get through: the retry policy works, not just the safety net.
   // TCP cannot resend a move whose answer was lost, so it reports more unknowns.
   EXPECT_GE(acked, GetParam() == Transport::tcp ? kMoves * 3 / 5 : kMoves * 9 / 10) << "acked " << acked;
-  std::printf("[ %s ] %d/%d acked, sim dropped %llu corrupted %llu dup-suppressed %llu, client retx %llu busy %llu\n",
+  EXPECT_GT(st.busy_injected, 0u);
+  EXPECT_GT(st.duplicated + st.reordered + st.delayed, 0u);
+  std::printf("[ %s ] %d/%d acked, sim dropped %llu corrupted %llu duplicated %llu reordered %llu delayed %llu "
+              "dup-suppressed %llu, client retx %llu busy %llu\n",
               name(GetParam()), acked, kMoves, static_cast<unsigned long long>(st.dropped),
-              static_cast<unsigned long long>(st.corrupted), static_cast<unsigned long long>(st.duplicates_suppressed),
+              static_cast<unsigned long long>(st.corrupted), static_cast<unsigned long long>(st.duplicated),
+              static_cast<unsigned long long>(st.reordered), static_cast<unsigned long long>(st.delayed),
+              static_cast<unsigned long long>(st.duplicates_suppressed),
               static_cast<unsigned long long>(client.counters().retransmissions),
               static_cast<unsigned long long>(client.counters().busy_retries));
 }
@@ -173,11 +178,10 @@ TEST_P(PerTransport, DeadLinkGoesDownFailsMovesAndHoldsOnRecovery) {
   ASSERT_TRUE(recovered);
   EXPECT_EQ(client.link_reason(), LinkReason::recovered_held);
   EXPECT_GT(link_down_results, 0);  // moves during the outage fail at once, never run late
-  // Down within the configured time after the last answer: link_timeout counted from
-  // the first unanswered request (at most one move period later), plus a generous
-  // allowance for a loaded or sanitised CI machine waking the loop late.
+  // Never down before link_timeout. That it is down exactly at the timeout (and that
+  // next_deadline() wakes the loop for it) is asserted on a virtual clock in
+  // client_test.cpp; here the figure is printed, not asserted (no timed assertions).
   EXPECT_GE(down_at - last_answer_before, o.link_timeout);
-  EXPECT_LE(down_at - last_answer_before, o.link_timeout + std::chrono::milliseconds(20 + 500));
   std::printf("[ %s ] down %.0f ms after the last answer (link_timeout %lld ms)\n", name(GetParam()),
               std::chrono::duration<double, std::milli>(down_at - last_answer_before).count(),
               static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(o.link_timeout).count()));
@@ -185,6 +189,57 @@ TEST_P(PerTransport, DeadLinkGoesDownFailsMovesAndHoldsOnRecovery) {
   sim.stop();
   EXPECT_LT(sim.executed().size(), std::size_t(submitted));
   EXPECT_EQ(client.counters().holds_sent, 1u);
+}
+
+// The knobs the loss test does not turn: alarms raised by moves (every transport) and
+// forced NAKs (serial). An alarmed move is refused with 0x2060 and not executed; after
+// an alarm reset moves run again; a NAK is repaired below the message.
+TEST_P(PerTransport, AlarmsAndNaksAreReportedNotExecuted) {
+  sim::SimOptions so;
+  so.model.reject_while_running = false;
+  so.faults.seed = 99;
+  so.faults.alarm = 0.2;
+  if (GetParam() == Transport::serial) so.faults.nak = 0.1;
+  sim::Simulator sim(so);
+  RobotClient client(connect(sim, GetParam()), fast_options(GetParam()));
+  sim.start();
+  constexpr int kMoves = 30;
+  std::map<int, Result> by_tag;
+  int alarmed = 0, resets_ok = 0;
+  for (int i = 0; i < kMoves; ++i) {
+    const auto h = client.submit_move(tagged_move(i), Clock::now());
+    Result r;
+    ASSERT_TRUE(pump(client, [&] { return client.poll_result(r) && r.handle == h; })) << "move " << i;
+    by_tag[i] = r;
+    if (r.outcome == Outcome::rejected && r.code == ControllerCode::alarm) {
+      ++alarmed;
+      const auto rh = client.reset_alarm(Clock::now());
+      Result rr;
+      ASSERT_TRUE(pump(client, [&] { return client.poll_result(rr) && rr.handle == rh; }));
+      resets_ok += rr.ok();
+    }
+  }
+  sim.stop();
+  std::map<int, int> runs;
+  for (const Move& m : sim.executed()) ++runs[tag_of(m)];
+  for (const auto& [i, r] : by_tag) {
+    EXPECT_LE(runs[i], 1) << "move " << i;
+    if (r.ok()) {
+      EXPECT_EQ(runs[i], 1) << "move " << i;
+    } else if (r.outcome == Outcome::rejected) {
+      EXPECT_EQ(runs[i], 0) << "move " << i;
+    }
+  }
+  const auto st = sim.stats();
+  EXPECT_GT(st.alarms_injected, 0u);
+  EXPECT_EQ(std::uint64_t(alarmed), st.alarms_injected);  // each alarm refused exactly the move that raised it
+  EXPECT_EQ(resets_ok, alarmed);
+  if (GetParam() == Transport::serial) {
+    EXPECT_GT(st.naks_forced, 0u);
+    int ok = 0;
+    for (const auto& [i, r] : by_tag) ok += r.ok();
+    EXPECT_EQ(ok, kMoves - alarmed);  // NAKs cost retries, not moves
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Robot, PerTransport,

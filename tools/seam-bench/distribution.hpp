@@ -2,6 +2,8 @@
 // (sorted samples, not binned), in microseconds.
 #pragma once
 
+#include <time.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <string>
@@ -10,6 +12,13 @@
 #include "suite.hpp"
 
 namespace seamtrack::bench {
+
+// This thread's CPU time: what a sample costs on one core when the machine is shared.
+inline double thread_cpu_us() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
 
 // Sorts `us` in place. Nearest-rank quantiles; nothing reported when empty.
 inline void report_distribution(benchmark::State& state, std::vector<double>& us, const std::string& prefix = "") {

@@ -19,6 +19,7 @@
 #include "seamtrack/vision/features.hpp"
 #include "seamtrack/vision/line_fit.hpp"
 #include "seamtrack/vision/pipeline.hpp"
+#include "distribution.hpp"
 #include "seamtrack/vision/stripe.hpp"
 #include "suite.hpp"
 
@@ -77,11 +78,7 @@ void report(benchmark::State& state, std::vector<double>& us, std::vector<double
   state.counters["cpu_p99_us"] = percentile(cpu, 0.99);
 }
 
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
+using bench::thread_cpu_us;
 
 void pipeline(benchmark::State& state, config::VisionMethod method, bool noisy) {
   const Frames& f = frames(noisy);
