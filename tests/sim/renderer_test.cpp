@@ -249,6 +249,25 @@ TEST(Renderer, MultiPassCentreIsTheGroovesMiddle) {
   EXPECT_LT((le.world + t * chord - foot.world).norm(), 0.01);
   EXPECT_NEAR(foot.world.y(), 0, 0.3);
   EXPECT_GT(centre.pixel.y(), foot.pixel.y());  // the groove lies below the main vector in this view
+
+  // (32) recomputed here from the frame's own centre line (clean scene: the visible
+  // line is the clean profile) between the edge columns, against the main vector.
+  const Vec2 a = le.pixel, b = re.pixel;
+  double area = 0, mu = 0, mv = 0;
+  int cols = 0;
+  for (int u = int(std::ceil(a.x())); u <= int(std::floor(b.x())); ++u) {
+    const double yp = f.gt.centre_v[std::size_t(u)];
+    if (std::isnan(yp)) continue;
+    const double yv = a.y() + (b.y() - a.y()) * (u - a.x()) / (b.x() - a.x());
+    area += yp - yv, mu += u * (yp - yv), mv += 0.5 * (yp * yp - yv * yv), ++cols;
+  }
+  ASSERT_GT(cols, 50);
+  EXPECT_NEAR(centre.pixel.x(), mu / area, 0.01);
+  EXPECT_NEAR(centre.pixel.y(), mv / area, 0.01);
+  // The foot is the perpendicular foot of the centre on the main vector.
+  const Vec2 d = (b - a).normalized();
+  EXPECT_NEAR((centre.pixel - foot.pixel).dot(d), 0, 1e-6);
+  EXPECT_NEAR((foot.pixel - a).x() * d.y() - (foot.pixel - a).y() * d.x(), 0, 1e-6);
 }
 
 TEST(Renderer, RejectsBadPosesAndImages) {
