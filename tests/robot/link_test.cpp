@@ -3,13 +3,16 @@
 // the raw SocketCAN path runs in the QEMU guest: vmtest-can).
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <termios.h>
 
 #include <cmath>
 #include <map>
 
 #include "seamtrack/common/error.hpp"
+#include "seamtrack/robot/hses.hpp"
 #include "sim_harness.hpp"
 
 using namespace seamtrack::robot;
@@ -245,6 +248,80 @@ TEST_P(PerTransport, AlarmsAndNaksAreReportedNotExecuted) {
 INSTANTIATE_TEST_SUITE_P(Robot, PerTransport,
                          ::testing::Values(Transport::udp, Transport::tcp, Transport::serial, Transport::can),
                          [](const auto& p) { return std::string(name(p.param)); });
+
+// Request-ID matching on a real UDP socket, with a hand-written controller: an answer
+// to another ID is stale, a wrong service is bad, a retransmission is the same datagram
+// (same ID), a new request gets a new ID; error answers carry their named code.
+TEST(Hses, ChannelMatchesAnswersToItsRequestId) {
+  const int ctrl = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(ctrl, 0);
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(ctrl, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0);
+  socklen_t len = sizeof sa;
+  ::getsockname(ctrl, reinterpret_cast<sockaddr*>(&sa), &len);
+  auto ch = make_hses_channel({"127.0.0.1", ntohs(sa.sin_port)});
+
+  std::uint8_t req[hses::kMaxDatagram + 1];
+  sockaddr_in host{};
+  auto receive = [&] {
+    pollfd p{ctrl, POLLIN, 0};
+    if (::poll(&p, 1, 2000) != 1) return std::vector<std::uint8_t>{};
+    socklen_t hl = sizeof host;
+    const ssize_t n = ::recvfrom(ctrl, req, sizeof req, 0, reinterpret_cast<sockaddr*>(&host), &hl);
+    return std::vector<std::uint8_t>(req, req + std::max<ssize_t>(n, 0));
+  };
+  auto answer = [&](std::uint8_t id, std::uint8_t request_service,  // answered as + 0x80
+                     std::uint8_t status, std::uint16_t added) {
+    hses::Request r;
+    r.request_id = id;
+    r.service = request_service;
+    std::uint8_t out[hses::kMaxDatagram];
+    const std::size_t n = hses::encode_answer(out, r, status, added, {});
+    ::sendto(ctrl, out, n, 0, reinterpret_cast<sockaddr*>(&host), sizeof host);
+    pollfd p{ch->fd(), POLLIN, 0};
+    ::poll(&p, 1, 2000);
+    ch->on_readable(Clock::now());
+  };
+  Completion c;
+  Request move;
+  move.kind = Request::Kind::move;
+  move.move = tagged_move(1);
+  ASSERT_EQ(ch->send(move, false, Clock::now()), SendResult::sent);
+  const auto first = receive();
+  hses::Request rq;
+  ASSERT_EQ(hses::decode_request(first, rq), hses::DecodeError::none);
+  EXPECT_EQ(rq.command, hses::cmd::kMove);
+  std::uint8_t want[hses::kMaxDatagram];
+  EXPECT_EQ(first, std::vector<std::uint8_t>(want, want + hses::encode_move(want, rq.request_id, move.move)));
+
+  answer(std::uint8_t(rq.request_id + 1), 0x02, 0, 0);  // another request's answer
+  EXPECT_FALSE(ch->take_completion(c));
+  EXPECT_EQ(ch->stale_answers(), 1u);
+  answer(rq.request_id, 0x01, 0, 0);  // the right ID, the wrong service
+  EXPECT_FALSE(ch->take_completion(c));
+  EXPECT_EQ(ch->bad_answers(), 1u);
+
+  ASSERT_EQ(ch->send(move, true, Clock::now()), SendResult::sent);  // timeout: the same again
+  EXPECT_EQ(receive(), first);
+  answer(rq.request_id, 0x02, 0, 0);
+  ASSERT_TRUE(ch->take_completion(c));
+  EXPECT_EQ(c.outcome, Outcome::ok);
+  answer(rq.request_id, 0x02, 0, 0);  // a duplicate of the answer: nothing outstanding
+  EXPECT_FALSE(ch->take_completion(c));
+  EXPECT_EQ(ch->stale_answers(), 2u);
+
+  ASSERT_EQ(ch->send(move, false, Clock::now()), SendResult::sent);  // a new move: a new ID
+  hses::Request rq2;
+  ASSERT_EQ(hses::decode_request(receive(), rq2), hses::DecodeError::none);
+  EXPECT_NE(rq2.request_id, rq.request_id);
+  answer(rq2.request_id, 0x02, 0x1F, 0x2010);
+  ASSERT_TRUE(ch->take_completion(c));
+  EXPECT_EQ(c.outcome, Outcome::rejected);
+  EXPECT_EQ(c.code, ControllerCode::manipulator_operating);
+  ::close(ctrl);
+}
 
 TEST(Serial, TermiosSettings) {
   // The flags as built: 9600 8E1 by default, raw, no flow control.
