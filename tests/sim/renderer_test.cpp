@@ -65,10 +65,14 @@ TEST(Renderer, CleanColumnPeaksMatchTheCentreLine) {
 // Ground truth in mm projects onto the ground truth in pixels, and every feature
 // point lies on the laser plane (so triangulating its pixel gives it back).
 TEST(Renderer, ProjectedGroundTruthEqualsPixelGroundTruth) {
+  // Straight, and on an arc with height change and twist.
+  const char* paths[] = {"", "path: {segments: [{line: 15}, {arc: {radius: 120, angle_deg: -60}}], rise_per_m: 40, "
+                             "twist_deg_per_m: 8}\nmotion: {start: 25}\n"};
+  for (const char* path : paths)
   for (const char* joint : kJoints) {
-    Renderer r = test::renderer(scene(joint));
+    Renderer r = test::renderer(scene(joint, path));
     const auto f = test::render(r, r.pose_at(0.4));
-    ASSERT_EQ(f.status, RenderStatus::ok);
+    ASSERT_EQ(f.status, RenderStatus::ok) << joint << " " << path;
     const auto& sensor = r.sensor();
     int n = 0;
     for (const auto& p : f.gt.features) {
