@@ -413,6 +413,58 @@ TEST(Bsc, MultiBlockTransmissionOnTheWire) {
   EXPECT_EQ(to_host.all, want_ctrl);
 }
 
+// §3.4 timers on a virtual clock. Timer A: an unanswered ENQ is repeated every timer A,
+// retry 1 times, then the send fails as never delivered. Timer B: a receiver left with
+// half a block drops back to idle after timer B and answers a new ENQ with ACK0 again.
+TEST(Bsc, TimersAAndB) {
+  struct Sink : bsc::Link::Io {
+    std::vector<std::uint8_t> q;
+    void write(std::span<const std::uint8_t> b) noexcept override { q.insert(q.end(), b.begin(), b.end()); }
+  };
+  using std::chrono::milliseconds;
+  const bsc::LinkTimers t{milliseconds(30), milliseconds(200), 2, 3};
+  Sink wire;
+  bsc::Link host(wire, t, true);
+  TimePoint now{};
+  ASSERT_TRUE(host.send("01,000", "RSTATS\r", now));
+  EXPECT_EQ(wire.q, std::vector<std::uint8_t>{bsc::ch::ENQ});
+  now += milliseconds(29);
+  host.on_timer(now);
+  EXPECT_EQ(wire.q.size(), 1u);  // not before timer A
+  now += milliseconds(1);
+  host.on_timer(now);
+  EXPECT_EQ(wire.q, (std::vector<std::uint8_t>{bsc::ch::ENQ, bsc::ch::ENQ}));
+  now += milliseconds(30);
+  host.on_timer(now);
+  EXPECT_EQ(wire.q.size(), 3u);  // retry 1 = 2 repeats
+  now += milliseconds(30);
+  host.on_timer(now);  // gives up, and ends the transmission with EOT
+  EXPECT_EQ(wire.q, (std::vector<std::uint8_t>{bsc::ch::ENQ, bsc::ch::ENQ, bsc::ch::ENQ, bsc::ch::EOT}));
+  EXPECT_EQ(host.send_state(), bsc::Link::SendState::failed_not_sent);
+  EXPECT_EQ(host.counters().enq_retries, 2u);
+
+  Sink back;
+  bsc::Link ctrl(back, t, false);
+  now = TimePoint{};
+  const std::uint8_t enq[] = {bsc::ch::ENQ};
+  ctrl.on_bytes(enq, now);
+  EXPECT_EQ(back.q, (std::vector<std::uint8_t>{0x10, 0x30}));
+  std::uint8_t blk[bsc::kMaxBlock];
+  const std::size_t n = bsc::encode_block(blk, "01,000", "RSTATS\r", true);
+  ctrl.on_bytes({blk, n / 2}, now);  // the line goes quiet mid-block
+  now += milliseconds(199);
+  ctrl.on_timer(now);
+  EXPECT_EQ(ctrl.counters().timeouts_b, 0u);
+  now += milliseconds(1);
+  ctrl.on_timer(now);
+  EXPECT_EQ(ctrl.counters().timeouts_b, 1u);
+  back.q.clear();
+  ctrl.on_bytes(enq, now);
+  EXPECT_EQ(back.q, (std::vector<std::uint8_t>{0x10, 0x30}));  // a fresh transmission
+  std::string_view h, x;
+  EXPECT_FALSE(ctrl.take_message(h, x));  // the half block was never delivered
+}
+
 TEST(Can, CrcAndMoveRoundTrip) {
   const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   EXPECT_EQ(can::crc16(check), 0x29B1);  // CRC-16/CCITT-FALSE check value
