@@ -3,13 +3,16 @@
 // the raw SocketCAN path runs in the QEMU guest: vmtest-can).
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <termios.h>
 
 #include <cmath>
 #include <map>
 
 #include "seamtrack/common/error.hpp"
+#include "seamtrack/robot/hses.hpp"
 #include "sim_harness.hpp"
 
 using namespace seamtrack::robot;
@@ -126,9 +129,14 @@ TEST_P(PerTransport, LossAndCorruptionNeverDoubleOrSilentlyLoseAMove) {
   // Most moves still get through: the retry policy works, not just the safety net.
   // TCP cannot resend a move whose answer was lost, so it reports more unknowns.
   EXPECT_GE(acked, GetParam() == Transport::tcp ? kMoves * 3 / 5 : kMoves * 9 / 10) << "acked " << acked;
-  std::printf("[ %s ] %d/%d acked, sim dropped %llu corrupted %llu dup-suppressed %llu, client retx %llu busy %llu\n",
+  EXPECT_GT(st.busy_injected, 0u);
+  EXPECT_GT(st.duplicated + st.reordered + st.delayed, 0u);
+  std::printf("[ %s ] %d/%d acked, sim dropped %llu corrupted %llu duplicated %llu reordered %llu delayed %llu "
+              "dup-suppressed %llu, client retx %llu busy %llu\n",
               name(GetParam()), acked, kMoves, static_cast<unsigned long long>(st.dropped),
-              static_cast<unsigned long long>(st.corrupted), static_cast<unsigned long long>(st.duplicates_suppressed),
+              static_cast<unsigned long long>(st.corrupted), static_cast<unsigned long long>(st.duplicated),
+              static_cast<unsigned long long>(st.reordered), static_cast<unsigned long long>(st.delayed),
+              static_cast<unsigned long long>(st.duplicates_suppressed),
               static_cast<unsigned long long>(client.counters().retransmissions),
               static_cast<unsigned long long>(client.counters().busy_retries));
 }
@@ -173,11 +181,10 @@ TEST_P(PerTransport, DeadLinkGoesDownFailsMovesAndHoldsOnRecovery) {
   ASSERT_TRUE(recovered);
   EXPECT_EQ(client.link_reason(), LinkReason::recovered_held);
   EXPECT_GT(link_down_results, 0);  // moves during the outage fail at once, never run late
-  // Down within the configured time after the last answer: link_timeout counted from
-  // the first unanswered request (at most one move period later), plus a generous
-  // allowance for a loaded or sanitised CI machine waking the loop late.
+  // Never down before link_timeout. That it is down exactly at the timeout (and that
+  // next_deadline() wakes the loop for it) is asserted on a virtual clock in
+  // client_test.cpp; here the figure is printed, not asserted (no timed assertions).
   EXPECT_GE(down_at - last_answer_before, o.link_timeout);
-  EXPECT_LE(down_at - last_answer_before, o.link_timeout + std::chrono::milliseconds(20 + 500));
   std::printf("[ %s ] down %.0f ms after the last answer (link_timeout %lld ms)\n", name(GetParam()),
               std::chrono::duration<double, std::milli>(down_at - last_answer_before).count(),
               static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(o.link_timeout).count()));
@@ -187,9 +194,134 @@ TEST_P(PerTransport, DeadLinkGoesDownFailsMovesAndHoldsOnRecovery) {
   EXPECT_EQ(client.counters().holds_sent, 1u);
 }
 
+// The knobs the loss test does not turn: alarms raised by moves (every transport) and
+// forced NAKs (serial). An alarmed move is refused with 0x2060 and not executed; after
+// an alarm reset moves run again; a NAK is repaired below the message.
+TEST_P(PerTransport, AlarmsAndNaksAreReportedNotExecuted) {
+  sim::SimOptions so;
+  so.model.reject_while_running = false;
+  so.faults.seed = 99;
+  so.faults.alarm = 0.2;
+  if (GetParam() == Transport::serial) so.faults.nak = 0.1;
+  sim::Simulator sim(so);
+  RobotClient client(connect(sim, GetParam()), fast_options(GetParam()));
+  sim.start();
+  constexpr int kMoves = 30;
+  std::map<int, Result> by_tag;
+  int alarmed = 0, resets_ok = 0;
+  for (int i = 0; i < kMoves; ++i) {
+    const auto h = client.submit_move(tagged_move(i), Clock::now());
+    Result r;
+    ASSERT_TRUE(pump(client, [&] { return client.poll_result(r) && r.handle == h; })) << "move " << i;
+    by_tag[i] = r;
+    if (r.outcome == Outcome::rejected && r.code == ControllerCode::alarm) {
+      ++alarmed;
+      const auto rh = client.reset_alarm(Clock::now());
+      Result rr;
+      ASSERT_TRUE(pump(client, [&] { return client.poll_result(rr) && rr.handle == rh; }));
+      resets_ok += rr.ok();
+    }
+  }
+  sim.stop();
+  std::map<int, int> runs;
+  for (const Move& m : sim.executed()) ++runs[tag_of(m)];
+  for (const auto& [i, r] : by_tag) {
+    EXPECT_LE(runs[i], 1) << "move " << i;
+    if (r.ok()) {
+      EXPECT_EQ(runs[i], 1) << "move " << i;
+    } else if (r.outcome == Outcome::rejected) {
+      EXPECT_EQ(runs[i], 0) << "move " << i;
+    }
+  }
+  const auto st = sim.stats();
+  EXPECT_GT(st.alarms_injected, 0u);
+  EXPECT_EQ(std::uint64_t(alarmed), st.alarms_injected);  // each alarm refused exactly the move that raised it
+  EXPECT_EQ(resets_ok, alarmed);
+  if (GetParam() == Transport::serial) {
+    EXPECT_GT(st.naks_forced, 0u);
+    int ok = 0;
+    for (const auto& [i, r] : by_tag) ok += r.ok();
+    EXPECT_EQ(ok, kMoves - alarmed);  // NAKs cost retries, not moves
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Robot, PerTransport,
                          ::testing::Values(Transport::udp, Transport::tcp, Transport::serial, Transport::can),
                          [](const auto& p) { return std::string(name(p.param)); });
+
+// Request-ID matching on a real UDP socket, with a hand-written controller: an answer
+// to another ID is stale, a wrong service is bad, a retransmission is the same datagram
+// (same ID), a new request gets a new ID; error answers carry their named code.
+TEST(Hses, ChannelMatchesAnswersToItsRequestId) {
+  const int ctrl = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(ctrl, 0);
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(ctrl, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0);
+  socklen_t len = sizeof sa;
+  ::getsockname(ctrl, reinterpret_cast<sockaddr*>(&sa), &len);
+  auto ch = make_hses_channel({"127.0.0.1", ntohs(sa.sin_port)});
+
+  std::uint8_t req[hses::kMaxDatagram + 1];
+  sockaddr_in host{};
+  auto receive = [&] {
+    pollfd p{ctrl, POLLIN, 0};
+    if (::poll(&p, 1, 2000) != 1) return std::vector<std::uint8_t>{};
+    socklen_t hl = sizeof host;
+    const ssize_t n = ::recvfrom(ctrl, req, sizeof req, 0, reinterpret_cast<sockaddr*>(&host), &hl);
+    return std::vector<std::uint8_t>(req, req + std::max<ssize_t>(n, 0));
+  };
+  auto answer = [&](std::uint8_t id, std::uint8_t request_service,  // answered as + 0x80
+                     std::uint8_t status, std::uint16_t added) {
+    hses::Request r;
+    r.request_id = id;
+    r.service = request_service;
+    std::uint8_t out[hses::kMaxDatagram];
+    const std::size_t n = hses::encode_answer(out, r, status, added, {});
+    ::sendto(ctrl, out, n, 0, reinterpret_cast<sockaddr*>(&host), sizeof host);
+    pollfd p{ch->fd(), POLLIN, 0};
+    ::poll(&p, 1, 2000);
+    ch->on_readable(Clock::now());
+  };
+  Completion c;
+  Request move;
+  move.kind = Request::Kind::move;
+  move.move = tagged_move(1);
+  ASSERT_EQ(ch->send(move, false, Clock::now()), SendResult::sent);
+  const auto first = receive();
+  hses::Request rq;
+  ASSERT_EQ(hses::decode_request(first, rq), hses::DecodeError::none);
+  EXPECT_EQ(rq.command, hses::cmd::kMove);
+  std::uint8_t want[hses::kMaxDatagram];
+  EXPECT_EQ(first, std::vector<std::uint8_t>(want, want + hses::encode_move(want, rq.request_id, move.move)));
+
+  answer(std::uint8_t(rq.request_id + 1), 0x02, 0, 0);  // another request's answer
+  EXPECT_FALSE(ch->take_completion(c));
+  EXPECT_EQ(ch->stale_answers(), 1u);
+  answer(rq.request_id, 0x01, 0, 0);  // the right ID, the wrong service
+  EXPECT_FALSE(ch->take_completion(c));
+  EXPECT_EQ(ch->bad_answers(), 1u);
+
+  ASSERT_EQ(ch->send(move, true, Clock::now()), SendResult::sent);  // timeout: the same again
+  EXPECT_EQ(receive(), first);
+  answer(rq.request_id, 0x02, 0, 0);
+  ASSERT_TRUE(ch->take_completion(c));
+  EXPECT_EQ(c.outcome, Outcome::ok);
+  answer(rq.request_id, 0x02, 0, 0);  // a duplicate of the answer: nothing outstanding
+  EXPECT_FALSE(ch->take_completion(c));
+  EXPECT_EQ(ch->stale_answers(), 2u);
+
+  ASSERT_EQ(ch->send(move, false, Clock::now()), SendResult::sent);  // a new move: a new ID
+  hses::Request rq2;
+  ASSERT_EQ(hses::decode_request(receive(), rq2), hses::DecodeError::none);
+  EXPECT_NE(rq2.request_id, rq.request_id);
+  answer(rq2.request_id, 0x02, 0x1F, 0x2010);
+  ASSERT_TRUE(ch->take_completion(c));
+  EXPECT_EQ(c.outcome, Outcome::rejected);
+  EXPECT_EQ(c.code, ControllerCode::manipulator_operating);
+  ::close(ctrl);
+}
 
 TEST(Serial, TermiosSettings) {
   // The flags as built: 9600 8E1 by default, raw, no flow control.
