@@ -18,4 +18,5 @@ vision:
   gating: {enabled: false}
   # Twice the simulator's image size and 5-17 px wide speckled stripes: the second
   # difference over twice the arm (6 px would follow the speckle).
-  features: {d2_step_px: 12}
+  # max_gap_px: test103's stripe fades over a 245 px dark band; a butt gap is a few px.
+  features: {d2_step_px: 12, max_gap_px: 60}

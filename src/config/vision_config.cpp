@@ -101,7 +101,7 @@ FeatureConfig parse_features(const Node& n) {
   n.expect_map().allow_only({"hough_slope_max", "hough_slope_steps", "hough_bin_px", "main_line_tolerance_px",
                              "d2_step_px", "d2_min_px", "d2_noise_factor", "corner_exclusion_px", "min_segment_points",
                              "ransac_iterations", "ransac_inlier_px", "border_px", "hanning_window", "min_gap_px",
-                             "desired_uv"});
+                             "max_gap_px", "desired_uv"});
   FeatureConfig c;
   c.hough_slope_max = num_in(n, "hough_slope_max", 0.01, 10, c.hough_slope_max);
   c.hough_slope_steps = int_in(n, "hough_slope_steps", 3, 2001, c.hough_slope_steps);
@@ -118,6 +118,7 @@ FeatureConfig parse_features(const Node& n) {
   c.hanning_window = int_in(n, "hanning_window", 1, 101, c.hanning_window);
   if (c.hanning_window % 2 == 0) n.at("hanning_window").fail("must be odd (a centred window)");
   c.min_gap_px = int_in(n, "min_gap_px", 1, 10000, c.min_gap_px);
+  c.max_gap_px = int_in(n, "max_gap_px", 0, 100000, c.max_gap_px);
   if (auto d = n.find("desired_uv"); d && !d->is_null()) {
     d->expect_sequence(2);
     c.desired_uv = std::array<double, 2>{(*d)[0].as<double>(), (*d)[1].as<double>()};

@@ -20,6 +20,7 @@ namespace {
 constexpr int kLevels = 26;  // grey levels of 10 (21): 0..25
 constexpr std::size_t kMaxCandidates = 64;
 constexpr double kChainFraction = 0.1;  // of the longest stripe chain, see chain_filter
+constexpr int kCornerWindowArms = 20;   // two_line_score's side length, in second-difference arms
 inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -593,14 +594,40 @@ bool Pipeline::refine_corners(Corner* corners, int count, Line2* lines) noexcept
   return true;
 }
 
-bool Pipeline::find_break(int& left_end, int& right_start) const noexcept {
+// How well two straight lines, one on each side of u over a window matched to the
+// second difference's scale, explain the measured centres: corner angle times the
+// sides' coverage (holes and the stripe's ends count against it) over the fit residuals.
+double Pipeline::two_line_score(double u) const noexcept {
+  const auto& fc = cfg_.features;
+  const double w = kCornerWindowArms * fc.d2_step_px, excl = fc.corner_exclusion_px;
+  const double* b = px_.data();
+  const double* e = b + n_points_;
+  Line2 side[2];
+  double coverage = 1;
+  for (int s = 0; s < 2; ++s) {
+    const double lo = s == 0 ? u - w : u + excl, hi = s == 0 ? u - excl : u + w;
+    const auto i0 = static_cast<std::size_t>(std::lower_bound(b, e, lo) - b);
+    const auto i1 = static_cast<std::size_t>(std::upper_bound(b, e, hi) - b);
+    if (i1 <= i0 || static_cast<int>(i1 - i0) < fc.min_segment_points) return 0;
+    auto l = fit_line({px_.data() + i0, i1 - i0}, {py_.data() + i0, i1 - i0});
+    if (!l) return 0;
+    side[s] = *l;
+    coverage = std::min(coverage, static_cast<double>(i1 - i0) / (w - excl));
+  }
+  const double q_angle = std::min(1.0, angle_between(side[0], side[1]) / 0.15);
+  return q_angle * coverage / (1.0 + (side[0].rms + side[1].rms) / fc.ransac_inlier_px);
+}
+
+bool Pipeline::find_break(bool holes_only, int& left_end, int& right_start) const noexcept {
   // The widest hole between consecutive measured points, or the largest jump across one.
   const auto& fc = cfg_.features;
   double best = 0;
   left_end = right_start = -1;
   for (std::size_t i = 1; i < n_points_; ++i) {
     const double du = px_[i] - px_[i - 1], dv = std::abs(py_[i] - py_[i - 1]);
-    const double score = du - 1 >= fc.min_gap_px ? du : (dv >= 3 * cfg_.stripe.neighbour_max_jump_px ? dv : 0);
+    // A butt joint's gap is a hole; a jump without one is a step (lap), not a gap.
+    const double jump = holes_only ? 0.0 : (dv >= 3 * cfg_.stripe.neighbour_max_jump_px ? dv : 0);
+    const double score = du - 1 >= fc.min_gap_px ? du : jump;
     if (score > best) best = score, left_end = static_cast<int>(i - 1), right_start = static_cast<int>(i);
   }
   if (left_end < fc.min_segment_points - 1 || static_cast<int>(n_points_) - right_start < fc.min_segment_points)
@@ -663,10 +690,16 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
 
   if (joint == JointType::butt || (joint == JointType::lap)) {
     int le = -1, rs = -1;
-    if (find_break(le, rs)) {
-      // Two separate pieces: fit each, then find where each piece's brightness ends.
+    if (find_break(joint == JointType::butt, le, rs)) {
+      // Two separate pieces: fit each near the break (a piece may bend further
+      // away), then find where each piece's brightness ends.
+      const double reach = kCornerWindowArms * fc.d2_step_px;
       for (int s = 0; s < 2; ++s) {
-        const std::size_t from = s == 0 ? 0 : uz(rs), to = s == 0 ? uz(le) + 1 : n_points_;
+        std::size_t from = s == 0 ? 0 : uz(rs), to = s == 0 ? uz(le) + 1 : n_points_;
+        if (s == 0)
+          while (from < to && px_[from] < px_[uz(le)] - reach) ++from;
+        else
+          while (to > from && px_[to - 1] > px_[uz(rs)] + reach) --to;
         const std::size_t m = to - from;
         auto l = ransac_line({px_.data() + from, m}, {py_.data() + from, m}, fc.ransac_inlier_px,
                              fc.ransac_iterations, {mask_.data(), m});
@@ -684,6 +717,10 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       if (!ha || !hb) return fail("the stripe ends do not triangulate");
       if (joint == JointType::butt) {
         if (b.x() <= a.x()) return fail("butt: the stripe pieces overlap, no gap");
+        // A stripe that fades over a dark, low-reflectance band leaves a long hole
+        // with nothing of a joint in it: missing stripe, not a gap.
+        if (fc.max_gap_px > 0 && b.x() - a.x() > fc.max_gap_px)
+          return fail("butt: the stripe is missing over more than max_gap_px (a dim surface, not a gap)");
         add(FeatureName::left_edge, a, conf);
         add(FeatureName::right_edge, b, conf);
         // The middle of the gap in 3-D (the image midpoint is off by perspective).
@@ -747,9 +784,12 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
     for (std::size_t i = 0; i < nc; ++i) {
       const Candidate& cd = candidates_[i];
       const double depth = cd.dev * groove_sign_;
-      const double strength = std::abs(cd.d2);
       if (joint == JointType::v_groove && depth < 0.5 * deepest) continue;
-      const double key = fc.desired_uv ? desired_dist(cd.uv) : -(joint == JointType::v_groove ? depth : strength);
+      // A fillet's root: the turning point best explained by two straight plates,
+      // not the strongest second difference (a step to another surface, a glint).
+      const double fit = joint == JointType::fillet ? two_line_score(cd.uv.x()) : 0.0;
+      if (joint == JointType::fillet && fit <= 0) continue;
+      const double key = fc.desired_uv ? desired_dist(cd.uv) : -(joint == JointType::v_groove ? depth : fit);
       if (key < best) best = key, root = static_cast<int>(i);
     }
     if (root < 0) return fail("no turning point on the groove side");
