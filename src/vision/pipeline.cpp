@@ -21,6 +21,9 @@ constexpr int kLevels = 26;  // grey levels of 10 (21): 0..25
 constexpr std::size_t kMaxCandidates = 64;
 constexpr double kChainFraction = 0.1;  // of the longest stripe chain, see chain_filter
 constexpr int kCornerWindowArms = 20;   // two_line_score's side length, in second-difference arms
+// Below this a fillet "root" is a bend or a glint, not two plates meeting (real frames:
+// wrong picks scored 0.02-0.08, the weakest right one, a curved member, 0.18).
+constexpr double kMinTwoLineScore = 0.1;
 inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -788,11 +791,13 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       // A fillet's root: the turning point best explained by two straight plates,
       // not the strongest second difference (a step to another surface, a glint).
       const double fit = joint == JointType::fillet ? two_line_score(cd.uv.x()) : 0.0;
-      if (joint == JointType::fillet && fit <= 0) continue;
+      if (joint == JointType::fillet && fit < kMinTwoLineScore) continue;
       const double key = fc.desired_uv ? desired_dist(cd.uv) : -(joint == JointType::v_groove ? depth : fit);
       if (key < best) best = key, root = static_cast<int>(i);
     }
-    if (root < 0) return fail("no turning point on the groove side");
+    if (root < 0)
+      return fail(joint == JointType::fillet ? "fillet: no corner that two straight plates explain"
+                                             : "no turning point on the groove side");
     const Candidate& rc = candidates_[uz(root)];
     if (joint == JointType::fillet) {
       corners[0].u = rc.uv.x(), corners[0].uv = rc.uv;
