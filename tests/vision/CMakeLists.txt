@@ -9,3 +9,12 @@ if(TARGET seamtrack_sim)
     DEPS seamtrack_alloc_counter seamtrack_vision seamtrack_sim seamtrack_config OpenCV::core
     LABELS vision)
 endif()
+# The real frames are test data outside the product (their licence is unclear): read
+# in place, the tests skip when the directory is absent.
+set(SEAMTRACK_REAL_STRIPES_DIR "/work/shared/data/real-stripes" CACHE PATH
+    "real laser-stripe frames for vision_real_tests (skipped when absent)")
+seamtrack_test(vision_real_tests
+  SOURCES real_frames_test.cpp
+  DEPS seamtrack_vision seamtrack_config OpenCV::core OpenCV::imgcodecs
+  LABELS vision)
+target_compile_definitions(vision_real_tests PRIVATE SEAMTRACK_REAL_STRIPES_DIR="${SEAMTRACK_REAL_STRIPES_DIR}")
