@@ -24,6 +24,9 @@ constexpr int kCornerWindowArms = 20;   // two_line_score's side length, in seco
 // Below this a fillet "root" is a bend or a glint, not two plates meeting (real frames:
 // wrong picks scored 0.02-0.08, the weakest right one, a curved member, 0.18).
 constexpr double kMinTwoLineScore = 0.1;
+constexpr double kMinStepNoise = 8.0;   // find_step: the smallest offset, in fit residuals ...
+constexpr double kMinStepInliers = 3.0;  // ... and in RANSAC inlier widths
+constexpr double kStepMaxAngle = 0.05;  // find_step: the two sides' largest angle, rad
 inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -621,6 +624,42 @@ double Pipeline::two_line_score(double u) const noexcept {
   return q_angle * coverage / (1.0 + (side[0].rms + side[1].rms) / fc.ransac_inlier_px);
 }
 
+// A step in an otherwise straight stripe, too small for the corner pair (a thin
+// sheet's lap): the split between consecutive points where a straight line on each
+// side, over two_line_score's window, leaves the largest offset across it, when that
+// offset is well above both fits' residuals and the sides are nearly parallel.
+bool Pipeline::find_step(int& left_end, int& right_start) const noexcept {
+  const auto& fc = cfg_.features;
+  const double w = kCornerWindowArms * fc.d2_step_px;
+  const double min_step = kMinStepInliers * fc.ransac_inlier_px;
+  const double* b = px_.data();
+  const double* e = b + n_points_;
+  double best = 0;
+  int evaluated = 0;
+  left_end = right_start = -1;
+  // A wide stripe's centre crosses a step over a few columns: the jump is taken over
+  // `s` points each side, and those points are left out of the fits.
+  const auto s = static_cast<std::size_t>(std::max(1, fc.corner_exclusion_px));
+  for (std::size_t i = s + 1; i + s < n_points_ && evaluated < static_cast<int>(kMaxCandidates); ++i) {
+    if (std::abs(py_[i + s - 1] - py_[i - 1 - s]) < 0.5 * min_step) continue;  // cheap pre-test of the jump
+    if (std::abs(py_[i + s - 1] - py_[i - 1 - s]) < std::abs(py_[i + s] - py_[i - s])) continue;  // not its middle
+    ++evaluated;
+    const auto i0 = static_cast<std::size_t>(std::lower_bound(b, e, px_[i - 1] - w) - b);
+    const auto i1 = static_cast<std::size_t>(std::upper_bound(b, e, px_[i] + w) - b);
+    if (static_cast<int>(i - s - i0) < fc.min_segment_points || static_cast<int>(i1 - i - s) < fc.min_segment_points)
+      continue;
+    const auto l = fit_line({px_.data() + i0, i - s - i0}, {py_.data() + i0, i - s - i0});
+    const auto r = fit_line({px_.data() + i + s, i1 - i - s}, {py_.data() + i + s, i1 - i - s});
+    if (!l || !r || angle_between(*l, *r) > kStepMaxAngle) continue;
+    const Vec2 mid(0.5 * (px_[i - 1] + px_[i]), 0.5 * (py_[i - 1] + py_[i]));
+    const double offset = std::abs(l->distance(r->foot(mid)));
+    const double noise = std::max({l->rms, r->rms, 0.1});
+    if (offset < min_step || offset < kMinStepNoise * noise) continue;
+    if (offset / noise > best) best = offset / noise, left_end = static_cast<int>(i - 1), right_start = static_cast<int>(i);
+  }
+  return left_end >= 0;
+}
+
 bool Pipeline::find_break(bool holes_only, int& left_end, int& right_start) const noexcept {
   // The widest hole between consecutive measured points, or the largest jump across one.
   const auto& fc = cfg_.features;
@@ -691,11 +730,10 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
   out.feature_count = 0;
   const JointType joint = cfg_.joint;
 
-  if (joint == JointType::butt || (joint == JointType::lap)) {
-    int le = -1, rs = -1;
-    if (find_break(joint == JointType::butt, le, rs)) {
-      // Two separate pieces: fit each near the break (a piece may bend further
-      // away), then find where each piece's brightness ends.
+  // Two separate pieces, points [.., le] and [rs, ..]: fit each near the split (a piece
+  // may bend further away). Across a break, the ends are where each piece's brightness
+  // ends; across a step without one (step_only), the pieces' last points.
+  auto pieces = [&](int le, int rs, bool step_only) {
       const double reach = kCornerWindowArms * fc.d2_step_px;
       for (int s = 0; s < 2; ++s) {
         std::size_t from = s == 0 ? 0 : uz(rs), to = s == 0 ? uz(le) + 1 : n_points_;
@@ -709,8 +747,8 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
         if (!l) return fail("a stripe piece beside the break cannot be fitted");
         lines[s] = *l;
       }
-      const double ul = segment_end(f, lines[0], static_cast<int>(px_[uz(le)]), +1, background_);
-      const double ur = segment_end(f, lines[1], static_cast<int>(px_[uz(rs)]), -1, background_);
+      const double ul = step_only ? px_[uz(le)] : segment_end(f, lines[0], static_cast<int>(px_[uz(le)]), +1, background_);
+      const double ur = step_only ? px_[uz(rs)] : segment_end(f, lines[1], static_cast<int>(px_[uz(rs)]), -1, background_);
       auto on = [](const Line2& l, double u) { return Vec2(u, l.point.y() + (u - l.point.x()) * l.dir.y() / l.dir.x()); };
       const Vec2 a = on(lines[0], ul), b = on(lines[1], ur);
       const double conf = 1.0 / (1.0 + (lines[0].rms + lines[1].rms) / fc.ransac_inlier_px);
@@ -746,7 +784,10 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       }
       measure(lines, out);
       return true;
-    }
+  };
+  if (joint == JointType::butt || joint == JointType::lap) {
+    int le = -1, rs = -1;
+    if (find_break(joint == JointType::butt, le, rs)) return pieces(le, rs, false);
     if (joint == JointType::butt) return fail("butt: no gap in the stripe");
   }
 
@@ -776,7 +817,10 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
 
   // Second difference: pick corners among the turning points.
   const std::size_t nc = n_candidates_;
-  if (nc == 0) return fail("no turning point in the stripe");
+  int step_le = -1, step_rs = -1;  // lap: a small step the corners do not resolve
+  if (nc == 0)
+    return joint == JointType::lap && find_step(step_le, step_rs) ? pieces(step_le, step_rs, true)
+                                                                  : fail("no turning point in the stripe");
   if (joint == JointType::v_groove || joint == JointType::fillet) {
     // The root: a deep candidate on the groove side (nearest the desired point, §6.3).
     double deepest = 0;
@@ -839,7 +883,7 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       const double s = std::abs(p.d2) + std::abs(q.d2);
       if (s > best) best = s, a = static_cast<int>(i);
     }
-    if (a < 0) return fail("lap: no step in the stripe");
+    if (a < 0) return find_step(step_le, step_rs) ? pieces(step_le, step_rs, true) : fail("lap: no step in the stripe");
     for (int j = 0; j < 2; ++j) corners[j].u = candidates_[uz(a + j)].uv.x(), corners[j].uv = candidates_[uz(a + j)].uv;
     if (!refine_corners(corners, 2, lines)) return fail("lap: a plate or the step face is too short to fit");
     const auto h0 = sensor_.pixel_to_camera(corners[0].uv), h1 = sensor_.pixel_to_camera(corners[1].uv);

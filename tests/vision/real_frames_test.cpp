@@ -45,7 +45,7 @@ const Case kCases[] = {
     {"test103", JointType::butt, Expect::refuse, FeatureName::root, 0, 0},
     {"test104", JointType::fillet, Expect::at, FeatureName::root, 910, kTol},
     {"test104_blob0fe22c8", JointType::fillet, Expect::at, FeatureName::root, 1121, kTol},
-    {"test105", JointType::lap, Expect::at_or_refuse, FeatureName::edge, 451, kTol},
+    {"test105", JointType::lap, Expect::at, FeatureName::edge, 451, kTol},
     {"test105_2", JointType::fillet, Expect::at, FeatureName::root, 896, kTol},
     {"test105_3", JointType::lap, Expect::at, FeatureName::edge, 416, kTol},
     {"test105_4", JointType::fillet, Expect::at, FeatureName::root, 276, kTol},

@@ -64,6 +64,7 @@ private:
   bool refine_corners(Corner* corners, int count, Line2* segment_lines) noexcept;
   bool find_break(bool holes_only, int& left_end, int& right_start) const noexcept;
   double two_line_score(double u) const noexcept;
+  bool find_step(int& left_end, int& right_start) const noexcept;
   double segment_end(const ImageView& f, const Line2& line, int from_col, int dir, double background) const noexcept;
   bool triangulate(FrameResult& out) noexcept;
   void measure(const Line2* plates, FrameResult& out) noexcept;
