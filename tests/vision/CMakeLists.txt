@@ -11,7 +11,7 @@ if(TARGET seamtrack_sim)
 endif()
 # The real frames are test data outside the product (their licence is unclear): read
 # in place, the tests skip when the directory is absent.
-set(SEAMTRACK_REAL_STRIPES_DIR "/work/shared/data/real-stripes" CACHE PATH
+set(SEAMTRACK_REAL_STRIPES_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real-stripes" CACHE PATH
     "real laser-stripe frames for vision_real_tests (skipped when absent)")
 seamtrack_test(vision_real_tests
   SOURCES real_frames_test.cpp
