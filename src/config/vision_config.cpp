@@ -54,12 +54,14 @@ double num_in(const Node& map, std::string_view key, double lo, double hi, doubl
 }
 
 PreprocessConfig parse_preprocess(const Node& n) {
-  n.expect_map().allow_only({"grid_step", "t1", "temporal_min", "band_width", "s1_per_column", "s2_per_column",
+  n.expect_map().allow_only({"grid_step", "t1", "temporal_min", "arc_light", "band_width", "s1_per_column", "s2_per_column",
                              "smooth_sigma", "seam_area", "groove_height_px", "margin_px"});
   PreprocessConfig c;
   c.grid_step = int_in(n, "grid_step", 2, 64, c.grid_step);
   c.t1 = num_in(n, "t1", 1, 254, c.t1);
   c.temporal_min = n.get<bool>("temporal_min", c.temporal_min);
+  c.arc_light = n.get<bool>("arc_light", c.arc_light);
+  if (c.arc_light && !c.temporal_min) n.at("arc_light").fail("needs temporal_min: true (the minimum vets the frames)");
   c.band_width = int_in(n, "band_width", 2, 256, c.band_width);
   c.s1_per_column = num_in(n, "s1_per_column", 0.1, 100, c.s1_per_column);
   c.s2_per_column = num_in(n, "s2_per_column", 0.1, 100, c.s2_per_column);
@@ -71,11 +73,19 @@ PreprocessConfig parse_preprocess(const Node& n) {
 }
 
 StripeConfig parse_stripe(const Node& n) {
-  n.expect_map().allow_only({"centroid_level", "max_width_px", "neighbour_window", "neighbour_max_jump_px",
+  n.expect_map().allow_only({"centre", "centroid_level", "crossing_level", "skew", "max_width_px", "neighbour_window", "neighbour_max_jump_px",
                              "max_interpolation_gap_px", "min_valid_fraction", "min_valid_columns", "steger",
                              "steger_wide_px", "steger_steep_slope"});
   StripeConfig c;
+  if (auto m = n.find("centre")) {
+    const auto v = m->as<std::string>();
+    if (v == "centroid") c.centre = StripeCentre::centroid;
+    else if (v == "crossings") c.centre = StripeCentre::crossings;
+    else m->fail("expected centroid or crossings");
+  }
   c.centroid_level = num_in(n, "centroid_level", 0.05, 0.95, c.centroid_level);
+  c.crossing_level = num_in(n, "crossing_level", 0.1, 0.95, c.crossing_level);
+  c.skew = num_in(n, "skew", 0.2, 5, c.skew);
   c.max_width_px = int_in(n, "max_width_px", 2, 1000, c.max_width_px);
   c.neighbour_window = int_in(n, "neighbour_window", 1, 32, c.neighbour_window);
   c.neighbour_max_jump_px = num_in(n, "neighbour_max_jump_px", 0.1, 1000, c.neighbour_max_jump_px);

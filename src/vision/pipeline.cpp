@@ -127,6 +127,9 @@ void Pipeline::process(const ImageView& f, FrameResult& out) noexcept {
     return;
   }
   const bool roi = cfg_.roi.enabled && roi_valid_;
+  // Under arc light a frame without a previous one to take the minimum (20) with can
+  // hold spatter or glow where the stripe should be: nothing to vet it against.
+  const bool vetted = !cfg_.preprocess.arc_light || prev_y1_ >= prev_y0_;
   out.stage_us = {};
   run(f, roi, out);
   if (roi && (out.status == Status::no_stripe || out.status == Status::no_features)) {
@@ -134,7 +137,13 @@ void Pipeline::process(const ImageView& f, FrameResult& out) noexcept {
     out.roi_fallback = true;
   }
   out.roi_used = roi;
-  if (out.status == Status::ok) gate(out);
+  if (out.status == Status::ok && !vetted) {
+    out.status = Status::unvetted;
+    out.reason = "arc light and no previous frame for the temporal minimum (first frame after reset)";
+    out.feature_count = 0;
+  } else if (out.status == Status::ok) {
+    gate(out);
+  }
   update_roi(out);
   remember_frame(f);
   out.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -372,8 +381,11 @@ bool Pipeline::measure_column(const ImageView& f, int col, int lo, int hi, float
   gather_column(f, col, lo, hi);
   const ColumnPeak pk =
       find_column_peak({column_.data(), uz(n)}, {current_.data(), uz(n)}, band_threshold_[uz(col / cfg_.preprocess.band_width)],
-                       static_cast<float>(background_), static_cast<float>(sc.centroid_level), sc.max_width_px,
-                       {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)});
+                       static_cast<float>(background_),
+                       static_cast<float>(sc.centre == config::StripeCentre::crossings ? sc.crossing_level : sc.centroid_level),
+                       sc.max_width_px, {taps_, uz(2 * radius_ + 1)}, radius_, {smooth_.data(), uz(n)},
+                       sc.centre == config::StripeCentre::crossings ? CentreMode::crossings : CentreMode::centroid,
+                       static_cast<float>(sc.skew));
   if (!pk.found || (near >= 0 && std::abs(static_cast<float>(lo) + pk.centre - near) > sc.neighbour_max_jump_px)) return false;
   const auto ci = uz(col);
   cl.u[ci] = static_cast<float>(col);

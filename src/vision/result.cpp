@@ -20,6 +20,7 @@ std::string_view to_string(Status s) noexcept {
     case Status::no_stripe: return "no_stripe";
     case Status::no_features: return "no_features";
     case Status::gated: return "gated";
+    case Status::unvetted: return "unvetted";
     case Status::triangulation_failed: return "triangulation_failed";
   }
   return "?";

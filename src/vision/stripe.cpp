@@ -32,8 +32,8 @@ int gaussian_kernel(double sigma, std::span<float> taps) noexcept {
 }
 
 ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const std::uint8_t> measure, float threshold, float background,
-                            float centroid_level, int max_width, std::span<const float> taps, int radius,
-                            std::span<float> scratch) noexcept {
+                            float level, int max_width, std::span<const float> taps, int radius,
+                            std::span<float> scratch, CentreMode mode, float skew) noexcept {
   ColumnPeak out;
   const int n = static_cast<int>(col.size());
   const int t = static_cast<int>(threshold);
@@ -108,21 +108,34 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
     if (s[i] > s[peak]) peak = i;
   out.amplitude = s[peak] - background;
   if (out.amplitude <= 0) return out;
-  // Centroid over the contiguous part above the centroid level: symmetric, so unbiased.
-  const float tw = background + centroid_level * out.amplitude;
-  double sw = 0, swi = 0;
-  for (int i = peak; i >= lo && s[i] > tw; --i) sw += s[i] - tw, swi += (s[i] - tw) * i;
-  for (int i = peak + 1; i <= hi && s[i] > tw; ++i) sw += s[i] - tw, swi += (s[i] - tw) * i;
-  if (sw <= 0) return out;
-  out.centre = static_cast<float>(swi / sw);
+  // Crossings of level t on each side of the peak, interpolated linearly (at the
+  // smoothing window's end when the profile stays above t).
+  auto crossing_lo = [&](float level_t) {
+    int i = peak;
+    while (i > lo && s[i - 1] > level_t) --i;
+    return i > lo ? static_cast<float>(i - 1) + (level_t - s[i - 1]) / (s[i] - s[i - 1]) : static_cast<float>(i);
+  };
+  auto crossing_hi = [&](float level_t) {
+    int i = peak;
+    while (i < hi && s[i + 1] > level_t) ++i;
+    return i < hi ? static_cast<float>(i) + (s[i] - level_t) / (s[i] - s[i + 1]) : static_cast<float>(i);
+  };
+  const float tw = background + level * out.amplitude;
+  if (mode == CentreMode::crossings) {
+    const float x0 = crossing_lo(tw), x1 = crossing_hi(tw);
+    out.centre = x0 + (x1 - x0) / (1 + skew);
+  } else {
+    // Centroid over the contiguous part above the level: symmetric, so unbiased on a symmetric profile.
+    double sw = 0, swi = 0;
+    for (int i = peak; i >= lo && s[i] > tw; --i) sw += s[i] - tw, swi += (s[i] - tw) * i;
+    for (int i = peak + 1; i <= hi && s[i] > tw; ++i) sw += s[i] - tw, swi += (s[i] - tw) * i;
+    if (sw <= 0) return out;
+    out.centre = static_cast<float>(swi / sw);
+  }
   // Edges of the binary stripe: threshold crossings, interpolated.
   const float tb = std::min(threshold, background + 0.5f * out.amplitude);
-  int i = peak;
-  while (i > lo && s[i - 1] > tb) --i;
-  out.upper = i > lo ? static_cast<float>(i - 1) + (tb - s[i - 1]) / (s[i] - s[i - 1]) : static_cast<float>(i);
-  i = peak;
-  while (i < hi && s[i + 1] > tb) ++i;
-  out.lower = i < hi ? static_cast<float>(i) + (s[i] - tb) / (s[i] - s[i + 1]) : static_cast<float>(i);
+  out.upper = crossing_lo(tb);
+  out.lower = crossing_hi(tb);
   out.found = true;
   return out;
 }

@@ -6,7 +6,7 @@
 using namespace seamtrack;
 
 TEST(Config, ShippedConfigsLoad) {
-  for (const char* name : {"seamtrack.yaml", "sim.yaml"}) {
+  for (const char* name : {"seamtrack.yaml", "sim.yaml", "sim-welding.yaml"}) {
     const config::Config c = config::load_config(std::string(SEAMTRACK_SOURCE_DIR) + "/config/" + name);
     EXPECT_EQ(c.sensor.width, 768);
     EXPECT_EQ(c.sensor.height, 576);

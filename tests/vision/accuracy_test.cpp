@@ -21,7 +21,7 @@ namespace {
 
 struct Stats {
   int frames = 0, visible = 0, detected = 0, false_features = 0;
-  double sum2 = 0, max = 0, sum2_mm = 0;
+  double sum2 = 0, max = 0, sum2_mm = 0, du = 0, dv = 0;
   int n = 0;
   double rms() const { return n ? std::sqrt(sum2 / n) : NAN; }
   double rms_mm() const { return n ? std::sqrt(sum2_mm / n) : NAN; }
@@ -41,12 +41,13 @@ bool lit_over_joint(const sim::GroundTruth& gt) {
 }
 
 Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int frames,
-                config::VisionMethod method = config::VisionMethod::automatic) {
+                config::VisionMethod method = config::VisionMethod::automatic, const config::StripeConfig& stripe = {}) {
   sim::Renderer renderer(scene);
   sim::GroundTruth gt = renderer.make_ground_truth();
   config::VisionConfig vc;
   vc.joint = joint;
   vc.method = method;
+  vc.stripe = stripe;
   vision::Pipeline pipeline(vc, scene.sensor);
   vision::FrameResult r = pipeline.make_result();
   cv::Mat frame(renderer.height(), renderer.width(), CV_8UC1);
@@ -74,6 +75,7 @@ Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int
                   sp.pixel.x(), sp.pixel.y(), e);
     if (!r.ok()) continue;
     ++s.detected;
+    s.du += r.seam.uv.x() - sp.pixel.x(), s.dv += r.seam.uv.y() - sp.pixel.y();
     s.sum2 += e * e, s.max = std::max(s.max, e), ++s.n;
     const double emm = (r.seam.xyz - sp.camera).norm();
     s.sum2_mm += emm * emm;
@@ -82,11 +84,14 @@ Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int
               std::string(config::to_string(joint)).c_str(), label,
               std::string(config::to_string(method)).c_str(), s.frames, s.visible,
               s.visible ? 100.0 * s.detected / s.visible : 0.0, s.rms(), s.max, s.rms_mm());
+  if (stripe.centre != config::StripeConfig{}.centre) std::printf("  (crossings, skew %.1f) mean error (%.2f, %.2f) px\n", stripe.skew, s.du / s.n, s.dv / s.n);
   return s;
 }
 
-Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod method = config::VisionMethod::automatic) {
-  return run_scene(sim::parse_scene(test::scene_yaml(joint, d), "vision-test.yaml"), joint, test::to_string(d), frames, method);
+Stats run(JointType joint, Disturbance d, int frames, config::VisionMethod method = config::VisionMethod::automatic,
+          const config::StripeConfig& stripe = {}) {
+  return run_scene(sim::parse_scene(test::scene_yaml(joint, d), "vision-test.yaml"), joint, test::to_string(d), frames, method,
+                   stripe);
 }
 
 constexpr int kFrames = 60;
@@ -146,6 +151,15 @@ TEST(Accuracy, RealisticOptics) {
   EXPECT_GE(v.detected, 0.9 * v.visible);
   EXPECT_LE(v.rms(), 4.0);
   run(JointType::fillet, Disturbance::realistic, kFrames);
+  // The crossings centre with the preset's skew (1.7): the plates' column centres lose
+  // their ~1 px tail bias; the root keeps most of its bias (docs/vision.md).
+  config::StripeConfig crossings;
+  crossings.centre = config::StripeCentre::crossings;
+  crossings.skew = 1.7;
+  const Stats c = run(JointType::v_groove, Disturbance::realistic, kFrames, config::VisionMethod::automatic, crossings);
+  EXPECT_GE(c.detected, 0.9 * c.visible);
+  EXPECT_LE(c.rms(), 4.0);
+  run(JointType::fillet, Disturbance::realistic, kFrames, config::VisionMethod::automatic, crossings);
 }
 
 TEST(Accuracy, VGrooveTopWidthAreaAndMismatch) {
@@ -165,5 +179,39 @@ TEST(Accuracy, VGrooveTopWidthAreaAndMismatch) {
     EXPECT_NEAR(r.gap_mm, 2 * 8 * std::tan(M_PI / 6), 0.05);
     EXPECT_NEAR(r.area_mm2, 8 * 8 * std::tan(M_PI / 6), 0.4);
     EXPECT_NEAR(r.mismatch_mm, 0, 0.05);
+  }
+}
+
+// Under arc light the first frame after reset() has no previous frame for the
+// temporal minimum (20): with preprocess.arc_light it is reported unvetted, never
+// ok; the frames after it are ok again, and so after the next reset().
+TEST(Accuracy, FirstFrameAfterResetUnderArcLightIsNotOk) {
+  const sim::Scene scene = sim::parse_scene(test::scene_yaml(JointType::multi_pass, Disturbance::welding), "vision-test.yaml");
+  sim::Renderer renderer(scene);
+  sim::GroundTruth gt = renderer.make_ground_truth();
+  cv::Mat frame(renderer.height(), renderer.width(), CV_8UC1);
+  auto render = [&](int k) {
+    renderer.render_frame(static_cast<std::uint64_t>(k), {frame.data, frame.cols, frame.rows,
+                                                          static_cast<std::ptrdiff_t>(frame.step)}, gt);
+  };
+  for (const bool arc_light : {false, true}) {
+    config::VisionConfig vc;
+    vc.joint = JointType::multi_pass;
+    vc.preprocess.arc_light = arc_light;
+    vision::Pipeline pipeline(vc, scene.sensor);
+    vision::FrameResult r = pipeline.make_result();
+    for (int k = 0; k < 8; ++k) {
+      if (k == 5) pipeline.reset();
+      render(k);
+      pipeline.process(frame, r);
+      const bool first = k == 0 || k == 5;
+      if (arc_light && first) {
+        EXPECT_EQ(r.status, vision::Status::unvetted) << "frame " << k;
+        EXPECT_EQ(r.feature_count, 0u);
+        EXPECT_FALSE(r.ok());
+      } else {
+        EXPECT_TRUE(r.ok()) << "frame " << k << " arc_light " << arc_light << ": " << r.reason;
+      }
+    }
   }
 }

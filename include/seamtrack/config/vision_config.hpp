@@ -22,6 +22,7 @@ struct PreprocessConfig {
   int grid_step = 10;             // spacing of the grid lines of (18)-(19), px
   double t1 = 25;                 // T1 of (19): grey levels above the background B
   bool temporal_min = true;       // (20): min with the previous frame against arc and spatter
+  bool arc_light = false;         // welding light expected: a frame without (20) is not ok
   int band_width = 16;            // columns per sub-area of the histograms (21)
   double s1_per_column = 2.0;     // S1 of (22), pixels per column of the band
   double s2_per_column = 1.0;     // S2 of (22), pixels per column of the band
@@ -31,8 +32,14 @@ struct PreprocessConfig {
   int margin_px = 24;             // m_w of (31)
 };
 
+// How the sub-pixel centre of a column's main peak is taken (docs/vision.md).
+enum class StripeCentre { centroid, crossings };
+
 struct StripeConfig {
+  StripeCentre centre = StripeCentre::centroid;
   double centroid_level = 0.3;    // centroid over the peak above B + level (peak - B)
+  double crossing_level = 0.5;    // crossings of B + level (peak - B)
+  double skew = 1.0;              // the sensor's profile width below / above the peak (+v / -v side)
   int max_width_px = 60;          // a wider peak is glare, not the stripe
   int neighbour_window = 3;       // columns each side for the neighbour criterion
   double neighbour_max_jump_px = 3.0;

@@ -25,6 +25,7 @@ enum class Status : std::uint8_t {
   no_stripe,         // nothing brighter than background + T1, or too few stripe columns
   no_features,       // a stripe, but not the configured joint
   gated,             // features found but rejected as a gross error against the track
+  unvetted,          // arc light and no temporal minimum (20) yet (first frame after reset): no feature
   triangulation_failed,
 };
 std::string_view to_string(Status s) noexcept;

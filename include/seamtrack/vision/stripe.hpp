@@ -1,5 +1,6 @@
 // Stripe centre per column (§5.1.2 plus sub-pixel): main peak by area above
-// the adaptive threshold, Gaussian smoothing around it, grey-level centroid,
+// the adaptive threshold, Gaussian smoothing around it, grey-level centroid or
+// the skew-corrected chord of the level crossings,
 // the binary stripe's upper and lower edges (§4.2), then the neighbour
 // criterion and linear interpolation of short gaps.
 #pragma once
@@ -14,7 +15,7 @@ namespace seamtrack::vision {
 struct ColumnPeak {
   bool found = false;
   bool too_wide = false;  // the main peak is wider than max_width (glare)
-  float centre = 0;       // centroid, in window rows
+  float centre = 0;       // sub-pixel centre, in window rows
   float upper = 0, lower = 0;  // threshold crossings of the smoothed profile
   float amplitude = 0;    // smoothed peak minus background
   int width = 0;          // pixels above the threshold in the main peak
@@ -28,9 +29,15 @@ int gaussian_kernel(double sigma, std::span<float> taps) noexcept;
 // and edges are measured on `measure` (the current frame: the minimum of a moving
 // stripe lags by half its motion). Pass the same column twice without (20).
 // scratch holds at least col.size() floats.
+// centroid: grey-level centroid above B + level (peak - B): the profile's mean,
+// pulled towards a skewed tail. crossings: the crossings x0 < x1 of B + level
+// (peak - B) and the centre x0 + (x1 - x0) / (1 + skew), skew = the profile's
+// width on the +v side over the -v side: the mode of a split Gaussian at any
+// level, saturated flat top or not (skew 1: the chord's midpoint).
+enum class CentreMode { centroid, crossings };
 ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const std::uint8_t> measure, float threshold, float background,
-                            float centroid_level, int max_width, std::span<const float> taps, int radius,
-                            std::span<float> scratch) noexcept;
+                            float level, int max_width, std::span<const float> taps, int radius,
+                            std::span<float> scratch, CentreMode mode = CentreMode::centroid, float skew = 1.0f) noexcept;
 
 // Rejects measured points that disagree with the median of their measured
 // neighbours (within `window` columns each side) by more than max_jump.
