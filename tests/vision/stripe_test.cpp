@@ -159,3 +159,30 @@ TEST(ColumnPeak, DetectsOnTheMinimumButMeasuresTheCurrentFrame) {
   ASSERT_TRUE(p.found);
   EXPECT_NEAR(p.centre, 40.6, 0.03);
 }
+
+// A split-Gaussian cross-section (sigma above the mode, skew x sigma below it, as the
+// realistic optics draw it), clipped at 255: the centroid is pulled towards the tail,
+// the skew-corrected crossings find the mode, saturated or not.
+TEST(FindColumnPeak, CrossingsFindTheModeOfASkewedStripe) {
+  Peak p;
+  for (const double peak : {150.0, 400.0}) {
+    for (const double mode : {30.0, 30.25, 30.5, 30.75}) {
+      std::vector<std::uint8_t> c(80);
+      for (int i = 0; i < 80; ++i) {
+        const double s = i < mode ? 1.5 : 1.5 * 1.7, d = (i - mode) / s;
+        c[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(std::min(255.0, 20 + peak * std::exp(-0.5 * d * d))));
+      }
+      const auto taps = std::span<const float>(p.taps, static_cast<std::size_t>(2 * p.radius + 1));
+      const ColumnPeak centroid = find_column_peak(c, c, 60, 20, 0.3f, 40, taps, p.radius, p.scratch);
+      const ColumnPeak crossings =
+          find_column_peak(c, c, 60, 20, 0.5f, 40, taps, p.radius, p.scratch, CentreMode::crossings, 1.7f);
+      ASSERT_TRUE(centroid.found && crossings.found);
+      EXPECT_GT(centroid.centre - mode, 0.4) << peak << " " << mode;
+      EXPECT_NEAR(crossings.centre, mode, 0.1) << peak << " " << mode;
+      // skew 1: the chord's midpoint, pulled like any symmetric estimator.
+      const ColumnPeak mid = find_column_peak(c, c, 60, 20, 0.5f, 40, taps, p.radius, p.scratch, CentreMode::crossings, 1.0f);
+      EXPECT_GT(mid.centre - mode, 0.3);
+      EXPECT_FLOAT_EQ(crossings.upper, centroid.upper);  // the binary edges do not depend on the centre mode
+    }
+  }
+}
