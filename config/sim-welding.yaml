@@ -36,7 +36,7 @@ vision:
   # The realistic optics' stripe is a split Gaussian 1.7 times wider on the +v side:
   # `centre: crossings, skew: 1.7` takes its mode; it does not teach steadily here
   # yet (docs/weld.md), so the centroid stays.
-  stripe: {centre: centroid}
+  stripe: {centre: crossings, skew: 1.7, steger_wide_px: 100, steger_steep_slope: 1.0}
 
 control:
   mode: look_ahead      # image_space: the chapter's law only (biased on curves: docs/weld.md)
@@ -49,6 +49,8 @@ control:
   # The seam direction in the end-effector frame at the nominal pose (the laser
   # plane's normal, away from the camera): the fit's first guess.
   travel_direction: [-0.1475, -0.9851, 0.0886]
+  # The realistic stripe's seam pixel jitters ~0.3 px RMS a frame (1 px: the default).
+  teach_max_spread_px: 2.0
 
 weld:
   emulator: spawn

@@ -151,14 +151,17 @@ TEST(Accuracy, RealisticOptics) {
   EXPECT_GE(v.detected, 0.9 * v.visible);
   EXPECT_LE(v.rms(), 4.0);
   run(JointType::fillet, Disturbance::realistic, kFrames);
-  // The crossings centre with the preset's skew (1.7): the plates' column centres lose
-  // their ~1 px tail bias; the root keeps most of its bias (docs/vision.md).
+  // The crossings centre with the preset's skew (1.7), and Steger only where the column
+  // cut is not the cross-section (steep): the tail's bias goes (docs/vision.md).
   config::StripeConfig crossings;
   crossings.centre = config::StripeCentre::crossings;
   crossings.skew = 1.7;
+  crossings.steger_wide_px = 100;
+  crossings.steger_steep_slope = 1.0;
   const Stats c = run(JointType::v_groove, Disturbance::realistic, kFrames, config::VisionMethod::automatic, crossings);
-  EXPECT_GE(c.detected, 0.9 * c.visible);
-  EXPECT_LE(c.rms(), 4.0);
+  EXPECT_GE(c.detected, 0.99 * c.visible);
+  EXPECT_LE(c.rms(), 1.0);
+  EXPECT_LT(c.rms(), 0.5 * v.rms());
   run(JointType::fillet, Disturbance::realistic, kFrames, config::VisionMethod::automatic, crossings);
 }
 
