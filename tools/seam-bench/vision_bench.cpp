@@ -143,8 +143,9 @@ void reference_opencv(benchmark::State& state, bool noisy) {
   report(state, us, cpu);
 }
 
-void stage_column_peaks(benchmark::State& state, bool noisy) {
-  // The per-column main peak + centroid over a 49-row window around the stripe (the ROI case).
+void stage_column_peaks(benchmark::State& state, bool noisy, vision::CentreMode mode) {
+  // The per-column main peak + centre (centroid or crossings) over a 49-row window
+  // around the stripe (the ROI case).
   const Frames& f = frames(noisy);
   float taps[31];
   const int radius = vision::gaussian_kernel(1.2, taps);
@@ -157,7 +158,7 @@ void stage_column_peaks(benchmark::State& state, bool noisy) {
       for (int r = 0; r < 49; ++r) col[static_cast<std::size_t>(r)] = m.at<std::uint8_t>(r + 250, c);
       benchmark::DoNotOptimize(vision::find_column_peak({col.data(), 49}, {col.data(), 49}, 60, 20, 0.3f, 60,
                                                         {taps, static_cast<std::size_t>(2 * radius + 1)}, radius,
-                                                        scratch));
+                                                        scratch, mode, 1.7f));
     }
   }
 }
@@ -198,7 +199,10 @@ SEAMTRACK_BENCH_SUITE(vision) {
                                  [noisy](benchmark::State& s) { reference_opencv(s, noisy); })
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("Stage/ColumnPeaks/" + n).c_str(),
-                                 [noisy](benchmark::State& s) { stage_column_peaks(s, noisy); })
+                                 [noisy](benchmark::State& s) { stage_column_peaks(s, noisy, vision::CentreMode::centroid); })
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("Stage/ColumnPeaksCrossings/" + n).c_str(),
+                                 [noisy](benchmark::State& s) { stage_column_peaks(s, noisy, vision::CentreMode::crossings); })
         ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("Stage/HoughRansacSecondDifference", stage_fits)->Unit(benchmark::kMicrosecond);
