@@ -14,7 +14,9 @@
 using namespace seamtrack;
 
 TEST(PipelineSim, NoAllocationOver1000FramesAndDeterministic) {
-  for (auto method : {config::VisionMethod::second_difference, config::VisionMethod::geometric_centre}) {
+  // The third pass: the crossings centre and arc light (docs/vision.md).
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto method = pass == 1 ? config::VisionMethod::geometric_centre : config::VisionMethod::second_difference;
     const sim::Scene scene = sim::parse_scene(test::scene_yaml(config::JointType::v_groove, test::Disturbance::welding),
                                               "vision-test.yaml");
     sim::Renderer renderer(scene);
@@ -27,6 +29,7 @@ TEST(PipelineSim, NoAllocationOver1000FramesAndDeterministic) {
     }
     config::VisionConfig vc;
     vc.method = method;
+    if (pass == 2) vc.stripe.centre = config::StripeCentre::crossings, vc.stripe.skew = 1.3, vc.preprocess.arc_light = true;
     vision::Pipeline a(vc, scene.sensor), b(vc, scene.sensor);
     vision::FrameResult ra = a.make_result(), rb = b.make_result();
     a.process(frames[0], ra);  // warm-up
@@ -40,8 +43,8 @@ TEST(PipelineSim, NoAllocationOver1000FramesAndDeterministic) {
       }
       allocations = scope.count();
     }
-    EXPECT_EQ(allocations, 0u) << config::to_string(method);
-    EXPECT_GT(ok, 900) << config::to_string(method);
+    EXPECT_EQ(allocations, 0u) << pass;
+    EXPECT_GT(ok, 900) << pass;
     // Same frames in the same order: the same results, bit for bit.
     b.process(frames[0], rb);
     for (int i = 0; i < 1000; ++i) b.process(frames[static_cast<std::size_t>(i % 50)], rb);
