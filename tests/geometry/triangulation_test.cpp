@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "chapter_sensor.hpp"
 #include "seamtrack/geometry/pose.hpp"
@@ -11,6 +13,7 @@ TEST(Triangulation, PointsLieOnThePlaneAndReprojectToTheirPixel) {
   const SensorModel s = seamtrack::testing::chapter_model();
   const LaserPlane& p = s.plane();
   int checked = 0;
+  double worst_plane = 0, worst_px = 0;
   for (double u = 0; u <= 767; u += 7.3)
     for (double v = 0; v <= 575; v += 5.9) {
       const RayHit hit = s.pixel_to_camera({u, v});
@@ -22,9 +25,12 @@ TEST(Triangulation, PointsLieOnThePlaneAndReprojectToTheirPixel) {
       const auto px = s.camera_to_pixel(hit.point);
       ASSERT_TRUE(px);
       EXPECT_LT((*px - Vec2(u, v)).norm(), 1e-6);
+      worst_plane = std::max(worst_plane, std::abs(p.residual(hit.point)) / scale);
+      worst_px = std::max(worst_px, (*px - Vec2(u, v)).norm());
       ++checked;
     }
   EXPECT_GT(checked, 10000);
+  std::printf("%d pixels: worst relative plane residual %.2e, worst reprojection %.2e px\n", checked, worst_plane, worst_px);
 }
 
 TEST(Triangulation, ChapterSensorSeesStripeAtAPlausibleRange) {
