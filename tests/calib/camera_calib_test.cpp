@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
 
 #include "seamtrack/calib/camera_calib.hpp"
 #include "seamtrack/calib/simulate.hpp"
@@ -47,6 +50,8 @@ TEST(CameraCalibration, RecoversIntrinsicsAndDistortion) {
   EXPECT_LT(std::abs(r.intrinsics.u0 - t.u0) / t.kx, 2e-3);
   EXPECT_LT(std::abs(r.intrinsics.v0 - t.v0) / t.kx, 2e-3);
   EXPECT_LT(r.rms_px, 0.2);
+  std::printf("camera: kx %+.3f %%, ky %+.3f %%, u0 %+.2f px, v0 %+.2f px, RMS %.3f px\n", 100 * (r.intrinsics.kx - t.kx) / t.kx,
+              100 * (r.intrinsics.ky - t.ky) / t.ky, r.intrinsics.u0 - t.u0, r.intrinsics.v0 - t.v0, r.rms_px);
   // Distortion: the displacement the lens model applies at the image corner, in pixels.
   // (The principal point trades off against tangential terms and a small camera rotation,
   // so displacements are compared about each model's own centre.)
@@ -60,21 +65,53 @@ TEST(CameraCalibration, RecoversIntrinsicsAndDistortion) {
   EXPECT_EQ(used, s.views.size());
 }
 
-TEST(CameraCalibration, RejectsViewsWithoutBoardAndWarnsOnCoverage) {
+TEST(CameraCalibration, RejectsBadViewsWithTheirReason) {
   calib::BoardSessionOptions o;
-  o.views = 7;
-  auto s = calib::simulate_board_session(o);
+  o.views = 8;
+  const auto s = calib::simulate_board_session(o);
   auto images = images_of(s);
   images.push_back({"blank", cv::Mat(576, 768, CV_8UC1, cv::Scalar(90))});
+  // A bent board: a wave of 3 px along x no homography absorbs; the board is still found.
+  cv::Mat mx(576, 768, CV_32FC1), my(576, 768, CV_32FC1);
+  for (int y = 0; y < 576; ++y)
+    for (int x = 0; x < 768; ++x) mx.at<float>(y, x) = float(x + 3 * std::sin(y * 2 * M_PI / 120)), my.at<float>(y, x) = float(y);
+  cv::Mat bent;
+  cv::remap(images[2].image, bent, mx, my, cv::INTER_LINEAR);
+  images.push_back({"bent", bent});
   const auto r = calib::calibrate_camera(images, o.board);
-  EXPECT_FALSE(r.views.back().used);
-  EXPECT_NE(r.views.back().reason.find("not found"), std::string::npos);
-  // Views only in the image centre: coverage warning.
-  calib::CameraCalibOptions strict;
-  strict.min_coverage = 1.01;
-  EXPECT_FALSE(calib::calibrate_camera(images, o.board, strict).warnings.empty());
+  ASSERT_EQ(r.views.size(), 10u);
+  EXPECT_FALSE(r.views[8].used);
+  EXPECT_NE(r.views[8].reason.find("chessboard not found"), std::string::npos) << r.views[8].reason;
+  EXPECT_FALSE(r.views[9].used);
+  EXPECT_NE(r.views[9].reason.find("reprojection RMS"), std::string::npos) << r.views[9].reason;
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_TRUE(r.views[k].used) << r.views[k].name << ": " << r.views[k].reason;
+  // The calibration is repeated without the bent view: the good views are unaffected.
+  EXPECT_LT(r.rms_px, 0.2);
+  EXPECT_LT(std::abs(r.intrinsics.kx - o.truth.intrinsics.kx) / o.truth.intrinsics.kx, 2e-3);
   images.resize(3);
   EXPECT_THROW(calib::calibrate_camera(images, o.board), Error);
+}
+
+TEST(CameraCalibration, WarnsWhenTheViewsMissTheImageEdges) {
+  calib::BoardSessionOptions o;
+  o.views = 8;
+  const auto s = calib::simulate_board_session(o);
+  const auto full = calib::calibrate_camera(images_of(s), o.board);
+  EXPECT_GE(full.coverage, 0.6);
+  EXPECT_TRUE(full.warnings.empty());
+  // The same views shrunk into the image centre: a consistent pinhole camera (half the
+  // focal length), but no corner near the edges.
+  std::vector<calib::BoardImage> centre;
+  for (const auto& v : s.views) {
+    cv::Mat small, canvas(576, 768, CV_8UC1, cv::Scalar(128));
+    cv::resize(v.pixels, small, {}, 0.5, 0.5, cv::INTER_AREA);
+    small.copyTo(canvas(cv::Rect(192, 144, small.cols, small.rows)));
+    centre.push_back({v.name, canvas});
+  }
+  const auto r = calib::calibrate_camera(centre, o.board);
+  EXPECT_LT(r.coverage, 0.6);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("cover only"), std::string::npos);
 }
 
 TEST(HandEye, ThreeMethodsRecoverTheTrueTransform) {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "seamtrack/calib/laser_calib.hpp"
 #include "seamtrack/calib/simulate.hpp"
@@ -70,6 +72,7 @@ TEST(RotationMethod, ExactPointsGiveTheTruePlane) {
 
 // The issue's figure: 0.2 px stripe noise, normal within 0.05 deg, distance within 0.1 %.
 TEST(RotationMethod, MeetsAccuracyWithStripeNoise) {
+  double worst_deg = 0, worst_d = 0, worst_h = 0;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     calib::LaserSessionOptions o;
     o.stripe_noise_px = 0.2;
@@ -83,10 +86,16 @@ TEST(RotationMethod, MeetsAccuracyWithStripeNoise) {
     lo.scale = calib::ScaleFrom::block_height;
     const auto h = calib::calibrate_laser_plane(s, *s.truth, lo);
     EXPECT_LT(std::abs(h.error_vs_truth->distance_rel), 1e-3) << "seed " << seed;
+    worst_deg = std::max(worst_deg, r.error_vs_truth->normal_deg);
+    worst_d = std::max(worst_d, std::abs(r.error_vs_truth->distance_rel));
+    worst_h = std::max(worst_h, std::abs(h.error_vs_truth->distance_rel));
   }
+  std::printf("rotation, 0.2 px, 5 sessions: worst normal %.4f deg, distance %.4f %% (d), %.4f %% (height)\n", worst_deg,
+              100 * worst_d, 100 * worst_h);
 }
 
 TEST(PlanesMethod, MeetsAccuracyWithStripeNoise) {
+  double worst_deg = 0, worst_d = 0;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     calib::LaserSessionOptions o;
     o.stripe_noise_px = 0.2;
@@ -95,7 +104,41 @@ TEST(PlanesMethod, MeetsAccuracyWithStripeNoise) {
     const auto r = run(s, PlaneMethod::planes);
     EXPECT_LT(r.error_vs_truth->normal_deg, 0.05) << "seed " << seed;
     EXPECT_LT(std::abs(r.error_vs_truth->distance_rel), 1e-3) << "seed " << seed;
+    worst_deg = std::max(worst_deg, r.error_vs_truth->normal_deg);
+    worst_d = std::max(worst_d, std::abs(r.error_vs_truth->distance_rel));
   }
+  std::printf("planes, 0.2 px, 3 sessions: worst normal %.4f deg, distance %.4f %%\n", worst_deg, 100 * worst_d);
+}
+
+// The issue asks which method is more accurate on the same session and how each degrades
+// with pixel noise and with an error in d (docs/calibration.md has the full sweep).
+TEST(MethodComparison, NoiseAndDistanceErrorDegradeAsDocumented) {
+  const auto noise = calib::sweep_laser_methods({0.1, 1.0}, {0.0}, 3);
+  ASSERT_EQ(noise.size(), 2u);
+  const auto& lo = noise[0];
+  const auto& hi = noise[1];
+  // More pixel noise, larger errors, for both methods.
+  EXPECT_GT(hi.rotation.normal_deg_mean, 5 * lo.rotation.normal_deg_mean);
+  EXPECT_GT(hi.planes.normal_deg_mean, 5 * lo.planes.normal_deg_mean);
+  EXPECT_GT(hi.rotation.distance_pct_mean, lo.rotation.distance_pct_mean);
+  // On the same session, with exact poses, the planes method is the more accurate.
+  for (const auto* r : {&lo, &hi}) {
+    EXPECT_LT(r->planes.normal_deg_mean, r->rotation.normal_deg_mean) << r->noise_px;
+    EXPECT_LT(r->planes.distance_pct_mean, r->rotation.distance_pct_mean) << r->noise_px;
+  }
+  // An error in d scales the plane one to one (0.2 mm on 20 mm: 1 %); the normal and
+  // the planes method do not depend on d.
+  const auto d = calib::sweep_laser_methods({0.2}, {0.0, 0.2}, 3);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[1].rotation.distance_pct_mean, 1.0, 0.1);
+  EXPECT_LT(d[0].rotation.distance_pct_mean, 0.1);
+  EXPECT_DOUBLE_EQ(d[1].rotation.normal_deg_mean, d[0].rotation.normal_deg_mean);
+  EXPECT_DOUBLE_EQ(d[1].planes.distance_pct_mean, d[0].planes.distance_pct_mean);
+  for (const auto& r : noise)
+    std::printf("noise %.1f px: rotation %.4f deg %.4f %%, planes %.4f deg %.4f %% (means of 3)\n", r.noise_px,
+                r.rotation.normal_deg_mean, r.rotation.distance_pct_mean, r.planes.normal_deg_mean, r.planes.distance_pct_mean);
+  std::printf("d + 0.2 mm: rotation distance %.4f %% (was %.4f %%)\n", d[1].rotation.distance_pct_mean,
+              d[0].rotation.distance_pct_mean);
 }
 
 TEST(RotationMethod, ErrorInDistanceScalesThePlane) {
@@ -164,7 +207,12 @@ TEST(RotationMethod, FromRenderedImagesThroughTheExtractor) {
   lo.scale = calib::ScaleFrom::break_points;
   const auto b = calib::calibrate_laser_plane(s, *s.truth, lo);
   EXPECT_EQ(b.block_views, 3u);
-  EXPECT_LT(std::abs(b.error_vs_truth->distance_rel), 0.02);
+  EXPECT_LT(b.error_vs_truth->normal_deg, 0.05);
+  EXPECT_LT(std::abs(b.error_vs_truth->distance_rel), 1e-3);
+  std::printf("images, rotation: normal %.4f deg, distance %+.4f %% (height), %+.4f %% (break points); "
+              "planes: normal %.4f deg, distance %+.4f %%\n",
+              r.error_vs_truth->normal_deg, 100 * r.error_vs_truth->distance_rel, 100 * b.error_vs_truth->distance_rel,
+              p.error_vs_truth->normal_deg, 100 * p.error_vs_truth->distance_rel);
 }
 
 TEST(BlockBreaks, PlainStripeIsNotABlock) {

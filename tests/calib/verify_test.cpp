@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +21,7 @@ TEST(Verify, VGrooveMeasuredWithinTheChaptersErrorBand) {
   EXPECT_EQ(r.measured, 15u);
   EXPECT_LT(r.max_error_mm, 0.2);
   EXPECT_EQ(r.errors_mm.size(), 45u);
+  std::printf("verify, true sensor: rms %.4f mm, max %.4f mm over 45 points\n", r.rms_error_mm, r.max_error_mm);
   const std::string t = calib::table1(r);
   EXPECT_NE(t.find("z_w2"), std::string::npos);
 }

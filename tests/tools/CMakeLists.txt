@@ -15,3 +15,8 @@ if(TARGET seamd AND TARGET up6-sim)
            ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(seamd.Weld PROPERTIES LABELS "runtime;tsan" TIMEOUT 300)
 endif()
+if(TARGET seam-calib)
+  add_test(NAME seam-calib.Cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_calib.sh
+           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(seam-calib.Cli PROPERTIES LABELS "calib" TIMEOUT 300)
+endif()

@@ -36,7 +36,7 @@ void run(Args& a) {
     const auto& q = *r.rotation;
     t += fmt("(13): A2 %.6g B2 %.6g C2 %.6g a1 %.6g b1 %.6g   rms %.3g   condition %.3g\n", q.A2, q.B2, q.C2, q.a1, q.b1,
              q.rms_13, q.condition);
-    t += fmt("(16): d1 = %.6g (first pair), |c| per pair or block:", q.d1);
+    t += q.d1 > 0 ? fmt("(16): d1 = %.6g (first pair), |c| per pair or block:", q.d1) : "(16): |c| per block (height):";
     for (double c : q.c_per_pair) t += fmt(" %.6e", c);
     t += fmt("\nlens centre spread %.4f mm; work plane %.3f mm from the lens centre\n", q.lens_centre_spread_mm,
              q.work_plane_distance_mm);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -33,10 +34,14 @@ struct Outputs {
     if (dir.empty()) return;
     std::filesystem::create_directories(dir);
     const auto p = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
-    if (sensor) calib::write_sensor_fragment(p("sensor.yaml"), *sensor, comment, force);
-    calib::write_text(p("report.txt"), text, force);
-    calib::write_text(p("report.json"), report.dump(2) + "\n", force);
-    if (!force && std::filesystem::exists(p("residuals.png"))) throw Error(p("residuals.png") + " exists: not overwritten (use --force)");
+    // All or nothing: refuse before writing anything, so no mixed set of old and new files.
+    if (!force)
+      for (const char* name : {"sensor.yaml", "report.txt", "report.json", "residuals.png"})
+        if ((sensor || std::string_view(name) != "sensor.yaml") && std::filesystem::exists(p(name)))
+          throw Error(p(name) + " exists: not overwritten (use --force)");
+    if (sensor) calib::write_sensor_fragment(p("sensor.yaml"), *sensor, comment, true);
+    calib::write_text(p("report.txt"), text, true);
+    calib::write_text(p("report.json"), report.dump(2) + "\n", true);
     calib::plot_residuals(p("residuals.png"), plot_title, unit, series);
     std::fprintf(stderr, "seam-calib: wrote %s/{%sreport.txt, report.json, residuals.png}\n", dir.c_str(),
                  sensor ? "sensor.yaml, " : "");
