@@ -54,6 +54,8 @@ struct SweepArgs {
 };
 
 void sweep(const SweepArgs& a) {
+  std::printf("# %d stripe views (max tilt %g deg), %d block views, a point every %d columns, %d sessions per row\n",
+              a.base.stripe_views, a.base.max_tilt_deg, a.base.block_views, a.base.column_step, a.repeats);
   std::printf("| noise px | d error mm | rotation (d) normal deg mean/max | distance %% mean/max | rotation (height) "
               "distance %% mean/max | planes normal deg mean/max | distance %% mean/max |\n|---|---|---|---|---|---|---|\n");
   auto row = [](const calib::SweepRow& r) {
@@ -63,8 +65,6 @@ void sweep(const SweepArgs& a) {
                 r.planes.normal_deg_mean, r.planes.normal_deg_max, r.planes.distance_pct_mean, r.planes.distance_pct_max);
     std::fflush(stdout);
   };
-  std::printf("# %d stripe views (max tilt %g deg), %d block views, a point every %d columns, %d sessions per row\n",
-              a.base.stripe_views, a.base.max_tilt_deg, a.base.block_views, a.base.column_step, a.repeats);
   for (const auto& r : calib::sweep_laser_methods(a.noise, {0.0}, a.repeats, a.base)) row(r);
   for (const auto& r : calib::sweep_laser_methods({0.2}, a.d_error, a.repeats, a.base)) row(r);
 }
