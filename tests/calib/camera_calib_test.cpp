@@ -132,9 +132,14 @@ TEST(HandEye, ThreeMethodsRecoverTheTrueTransform) {
   ASSERT_EQ(r.methods.size(), 3u);
   for (const auto& m : r.methods) {
     const double rot = Eigen::AngleAxisd(m.e_T_c.linear().transpose() * o.truth.hand_eye.linear()).angle() * 180 / M_PI;
-    EXPECT_LT(rot, 0.1) << m.method;
-    EXPECT_LT((m.e_T_c.translation() - o.truth.hand_eye.translation()).norm(), 1.0) << m.method;
-    EXPECT_LT(m.translation_rms_mm, 1.0) << m.method;
+    EXPECT_LT(rot, 0.05) << m.method;
+    EXPECT_LT((m.e_T_c.translation() - o.truth.hand_eye.translation()).norm(), 0.2) << m.method;
+    // The residual docs/calibration.md tells the integrator to expect: below 0.05 deg and 0.1 mm.
+    EXPECT_LT(m.rotation_rms_deg, 0.05) << m.method;
+    EXPECT_LT(m.translation_rms_mm, 0.1) << m.method;
+    std::printf("hand-eye %-10s: rotation %.4f deg, translation %.4f mm off; board spread %.4f deg, %.4f mm\n",
+                m.method.c_str(), rot, (m.e_T_c.translation() - o.truth.hand_eye.translation()).norm(), m.rotation_rms_deg,
+                m.translation_rms_mm);
   }
   EXPECT_THROW(calib::calibrate_hand_eye(std::span(w_T_e).first(2), std::span(c_T_b).first(2)), Error);
 }
