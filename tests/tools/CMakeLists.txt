@@ -19,3 +19,8 @@ if(TARGET up6-sim AND TARGET seamctl)
   add_test(NAME robot.Cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_cli.sh ${CMAKE_BINARY_DIR}/bin)
   set_tests_properties(robot.Cli PROPERTIES LABELS "robot" TIMEOUT 60)
 endif()
+if(TARGET seam-calib)
+  add_test(NAME seam-calib.Cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_calib.sh
+           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(seam-calib.Cli PROPERTIES LABELS "calib" TIMEOUT 300)
+endif()
