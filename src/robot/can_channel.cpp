@@ -50,6 +50,15 @@ public:
     if (r.kind == Request::Kind::move) {
       if (!can::encode_move(s_.ids, seq_, r.move, f)) return SendResult::unsupported;
       n = 3;
+      if (!synced_) {
+        // A new host session starts at seq 1, which may be the gateway's last
+        // executed seq: an identical move would be answered 'duplicate' and never
+        // run. Learn that seq from STATUS first; the move follows with the next one.
+        move_ = r.move;
+        syncing_ = true;
+        can::encode_command(s_.ids, seq_, can::Op::read_status, f[0]);
+        n = 1;
+      }
     } else {
       can::encode_command(s_.ids, seq_, op(r), f[0]);
     }
@@ -69,7 +78,9 @@ public:
         case can::Decoded::gateway_beat: last_beat_ = now; break;
         case can::Decoded::ack: on_ack(rx_.ack()); break;
         case can::Decoded::status:
-          if (match(rx_.status().seq, Request::Kind::status)) {
+          if (syncing_ && match(rx_.status().seq, Request::Kind::move)) {
+            send_synced_move(rx_.status().last_move_seq);
+          } else if (match(rx_.status().seq, Request::Kind::status)) {
             Completion c;
             c.status = rx_.status().status;
             complete(c);
@@ -106,7 +117,7 @@ public:
   // The gateway remembers the last executed sequence number and answers a
   // repeat with 'duplicate' instead of moving again.
   bool may_retransmit(const Request&) const noexcept override { return true; }
-  void abandon() noexcept override { outstanding_ = done_ = false; }
+  void abandon() noexcept override { outstanding_ = done_ = syncing_ = false; }
 
 private:
   static can::Op op(const Request& r) noexcept {
@@ -117,6 +128,14 @@ private:
       case Request::Kind::position: return can::Op::read_position;
       default: return can::Op::read_status;
     }
+  }
+  void send_synced_move(std::uint8_t gateway_last) noexcept {
+    syncing_ = false;
+    synced_ = true;
+    seq_ = std::uint8_t(gateway_last + 1);
+    can_frame f[3];
+    if (!can::encode_move(s_.ids, seq_, move_, f)) return;  // checked in send()
+    for (const auto& x : f) port_->write(x);
   }
   bool match(std::uint8_t seq, Request::Kind k) noexcept {
     if (!outstanding_ || done_ || seq != seq_ || kind_ != k) {
@@ -155,6 +174,8 @@ private:
   std::uint8_t seq_ = 0, beat_ = 0;
   Request::Kind kind_ = Request::Kind::status;
   bool outstanding_ = false, done_ = false;
+  bool synced_ = false, syncing_ = false;  // gateway's last move seq learnt / being asked
+  Move move_;                              // the move waiting for that answer
   Completion completion_;
   TimePoint last_tx_{}, last_beat_{}, last_beat_tx_{};
 };

@@ -8,3 +8,11 @@ seamtrack_test(robot_alloc_tests SOURCES alloc_test.cpp DEPS seamtrack_alloc_cou
 set_property(SOURCE alloc_test.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 seamtrack_test(robot_sim_tests SOURCES sim_model_test.cpp DEPS seamtrack_robot seamtrack_geometry LABELS robot)
 seamtrack_test(robot_client_tests SOURCES client_test.cpp DEPS seamtrack_robot LABELS robot)
+# QEMU guest script (vcan0): the up6-sim and seamctl binaries over CAN, next to them in bin/.
+if(TARGET up6-sim AND TARGET seamctl)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/bin/vmtest-can-cli
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/vmtest_can_cli.sh ${CMAKE_BINARY_DIR}/bin/vmtest-can-cli
+    DEPENDS vmtest_can_cli.sh)
+  add_custom_target(vmtest-can-cli ALL DEPENDS ${CMAKE_BINARY_DIR}/bin/vmtest-can-cli)
+  add_dependencies(vmtest-can-cli up6-sim seamctl)
+endif()

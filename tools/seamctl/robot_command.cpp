@@ -43,6 +43,7 @@ config::RobotConfig make_config(const RobotArgs& a) {
   if (a.timeout_s > 0)
     yaml += "  timeout_s: " + std::to_string(a.timeout_s) + "\n  link_timeout_s: " +
             std::to_string(std::max(c.link_timeout_s, a.timeout_s * (c.retries + 1))) + "\n";
+  if (yaml == "robot:\n") return c;  // --config alone: nothing to override
   const config::RobotConfig o = config::parse_config(yaml, "command line").robot;
   if (!a.transport.empty()) c.transport = o.transport;
   if (!a.address.empty()) c.udp_address = c.tcp_address = a.address;

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   bool serial = false, any_address = false, queue_moves = false;
   sim::SimOptions o;
   double delay_min = 1, delay_max = 30, down_after = -1, down_for = 0, latency_ms = 0.5, lag = o.model.lag_s;
+  double watchdog_ms = std::chrono::duration<double, std::milli>(o.gateway_watchdog).count();
   app.add_option("--udp", udp, "HSES listener HOST:PORT (e.g. 127.0.0.1:10040)");
   app.add_option("--tcp", tcp, "host-control listener HOST:PORT (e.g. 127.0.0.1:8080)");
   app.add_flag("--serial-pty", serial, "create a pty for the BSC serial link and print its slave path");
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--accel", o.model.accel_mm_s2, "path acceleration limit, mm/s^2");
   std::vector<double> start;
   app.add_option("--start", start, "start position X,Y,Z,RX,RY,RZ (mm, deg; base frame)")->delimiter(',')->expected(6);
+  app.add_option("--can-watchdog-ms", watchdog_ms, "CAN: hold the robot after this long without a host frame")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--queue-moves", queue_moves, "blend a move sent while one runs instead of rejecting it with 0x2010");
   CLI11_PARSE(app, argc, argv);
   if (udp.empty() && tcp.empty() && !serial && can_iface.empty()) {
@@ -56,6 +59,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.faults.delay_min = ms(delay_min);
+  o.gateway_watchdog = ms(watchdog_ms);
   o.faults.delay_max = ms(delay_max);
   if (down_after >= 0) o.faults.link_down_after = ms(down_after), o.faults.link_down_for = ms(down_for);
   o.faults.answer_latency = std::chrono::microseconds(static_cast<long long>(latency_ms * 1000));
