@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # up6-sim as a binary and seamctl robot against it, on loopback and a pty: the printed
 # listen lines, every command on UDP, TCP and serial, exit codes, a refused move's
-# named code, and the loopback-only default. (CAN: vmtest-seamd in the QEMU guest.)
+# named code, and the loopback-only default. (CAN: vmtest-can-cli in the QEMU guest.)
 set -uo pipefail
 BIN=$1
 T=$(mktemp -d)
