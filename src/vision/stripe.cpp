@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -30,6 +31,23 @@ int gaussian_kernel(double sigma, std::span<float> taps) noexcept {
     taps[static_cast<std::size_t>(k + r)] = static_cast<float>(std::exp(-0.5 * k * k / (sigma * sigma)) / sum);
   return r;
 }
+
+namespace {
+
+// Crossings of level t before / after the peak of the profile s over [lo, hi],
+// interpolated linearly (the end row when the profile stays above t there).
+float crossing_before(const float* s, int lo, int peak, float t) noexcept {
+  int i = peak;
+  while (i > lo && s[i - 1] > t) --i;
+  return i > lo ? static_cast<float>(i - 1) + (t - s[i - 1]) / (s[i] - s[i - 1]) : static_cast<float>(i);
+}
+float crossing_after(const float* s, int hi, int peak, float t) noexcept {
+  int i = peak;
+  while (i < hi && s[i + 1] > t) ++i;
+  return i < hi ? static_cast<float>(i) + (s[i] - t) / (s[i] - s[i + 1]) : static_cast<float>(i);
+}
+
+}  // namespace
 
 ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const std::uint8_t> measure, float threshold, float background,
                             float level, int max_width, std::span<const float> taps, int radius,
@@ -110,16 +128,8 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
   if (out.amplitude <= 0) return out;
   // Crossings of level t on each side of the peak, interpolated linearly (at the
   // smoothing window's end when the profile stays above t).
-  auto crossing_lo = [&](float level_t) {
-    int i = peak;
-    while (i > lo && s[i - 1] > level_t) --i;
-    return i > lo ? static_cast<float>(i - 1) + (level_t - s[i - 1]) / (s[i] - s[i - 1]) : static_cast<float>(i);
-  };
-  auto crossing_hi = [&](float level_t) {
-    int i = peak;
-    while (i < hi && s[i + 1] > level_t) ++i;
-    return i < hi ? static_cast<float>(i) + (s[i] - level_t) / (s[i] - s[i + 1]) : static_cast<float>(i);
-  };
+  auto crossing_lo = [&](float level_t) { return crossing_before(s, lo, peak, level_t); };
+  auto crossing_hi = [&](float level_t) { return crossing_after(s, hi, peak, level_t); };
   const float tw = background + level * out.amplitude;
   if (mode == CentreMode::crossings) {
     const float x0 = crossing_lo(tw), x1 = crossing_hi(tw);
@@ -138,6 +148,64 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
   out.lower = crossing_hi(tb);
   out.found = true;
   return out;
+}
+
+namespace {
+
+// The crossing of level t on the flank walking from the peak in direction dir,
+// on a Gaussian through three samples (a parabola in log(s - B)): exact for a
+// Gaussian flank, where the linear chord widens a narrow flank (1.5 px sigma) by
+// up to 0.1 px. Samples at or above `clip` (saturated) are not used. NaN when the
+// flank leaves [0, n).
+float flank_crossing(const float* s, int n, int peak, int dir, float t, float background, float clip) noexcept {
+  int a = peak;
+  while (a + dir >= 0 && a + dir < n && s[a + dir] > t) a += dir;
+  const int b = a + dir;
+  if (b < 0 || b >= n) return std::numeric_limits<float>::quiet_NaN();
+  const float linear = static_cast<float>(a) + static_cast<float>(dir) * (s[a] - t) / (s[a] - s[b]);
+  auto usable = [&](int i) { return i >= 0 && i < n && s[i] < clip && s[i] > background; };
+  // Three consecutive usable rows nearest the crossing: around a, around b, or
+  // beyond b when a is saturated (extrapolated from the flank below the clip).
+  for (const int m : {a, b, b + dir}) {
+    if (!usable(m - 1) || !usable(m) || !usable(m + 1)) continue;
+    const double l0 = std::log(s[m - 1] - background), l1 = std::log(s[m] - background), l2 = std::log(s[m + 1] - background);
+    const double qa = 0.5 * (l0 - 2 * l1 + l2), qb = 0.5 * (l2 - l0), qc = l1 - std::log(t - background);
+    const double disc = qb * qb - 4 * qa * qc;
+    if (qa >= 0 || disc < 0) continue;
+    // Of the two roots, the one on the flank's outer side of the vertex; it lies between a and b.
+    const float g = static_cast<float>(m + (-qb - static_cast<double>(dir) * std::sqrt(disc)) / (2 * qa));
+    if (std::abs(g - 0.5f * static_cast<float>(a + b)) <= 0.75f) return g;
+  }
+  return linear;
+}
+
+}  // namespace
+
+bool column_skew(std::span<const std::uint8_t> col, int near, float background, float hi_level, float lo_level,
+                 std::span<const float> taps, int radius, std::span<float> scratch, float& skew) noexcept {
+  const int n = static_cast<int>(col.size());
+  if (n < 3 || near < 1 || near > n - 2) return false;
+  float* s = scratch.data();
+  const float* tp = taps.data() + radius;
+  for (int i = 0; i < n; ++i) {
+    float acc = 0;
+    for (int k = -radius; k <= radius; ++k) acc += tp[k] * col[static_cast<std::size_t>(std::clamp(i + k, 0, n - 1))];
+    s[i] = acc;
+  }
+  int peak = near;
+  for (int i = near - 2; i <= near + 2; ++i)
+    if (i >= 0 && i < n && s[i] > s[peak]) peak = i;
+  const float amp = s[peak] - background;
+  if (amp <= 0) return false;
+  // Raw saturation only says which samples to skip when there is no smoothing.
+  const float clip = radius == 0 ? 254.5f : std::numeric_limits<float>::infinity();
+  const float th = background + hi_level * amp, tl = background + lo_level * amp;
+  const float x0h = flank_crossing(s, n, peak, -1, th, background, clip), x0l = flank_crossing(s, n, peak, -1, tl, background, clip);
+  const float x1h = flank_crossing(s, n, peak, +1, th, background, clip), x1l = flank_crossing(s, n, peak, +1, tl, background, clip);
+  // A flank cut by the window's end, or levels with no width between them: no measurement.
+  if (!(x0h - x0l > 0.05f) || !(x1l - x1h > 0.05f)) return false;
+  skew = (x1l - x1h) / (x0h - x0l);
+  return true;
 }
 
 void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept {

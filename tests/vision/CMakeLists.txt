@@ -5,7 +5,7 @@ seamtrack_test(vision_tests
 # Accuracy and allocation tests on the simulator's frames and ground truth (issue 3).
 if(TARGET seamtrack_sim)
   seamtrack_test(vision_sim_tests
-    SOURCES accuracy_test.cpp no_alloc_sim_test.cpp
+    SOURCES accuracy_test.cpp no_alloc_sim_test.cpp stripe_profile_test.cpp
     DEPS seamtrack_alloc_counter seamtrack_vision seamtrack_sim seamtrack_config OpenCV::core
     LABELS vision)
 endif()

@@ -186,3 +186,28 @@ TEST(FindColumnPeak, CrossingsFindTheModeOfASkewedStripe) {
     }
   }
 }
+
+TEST(ColumnSkew, IsTheSigmaRatioOfASplitGaussianSaturatedOrNot) {
+  const float one = 1;
+  std::vector<float> scratch(80);
+  for (const double skew : {0.7, 1.0, 1.7, 2.5}) {
+    for (const double peak : {150.0, 400.0}) {
+      for (const double mode : {30.0, 30.25, 30.5, 30.75}) {
+        std::vector<std::uint8_t> c(80);
+        for (int i = 0; i < 80; ++i) {
+          const double s = i < mode ? 2.0 : 2.0 * skew, d = (i - mode) / s;
+          c[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(std::min(255.0, 20 + peak * std::exp(-0.5 * d * d))));
+        }
+        float measured = 0;
+        ASSERT_TRUE(column_skew(c, 30, 20, 0.8f, 0.3f, {&one, 1}, 0, scratch, measured));
+        // 8-bit rounding on a 1.4 ... 5 px flank: a few per cent per column.
+        EXPECT_NEAR(measured, skew, 0.06 * skew) << skew << " " << peak << " " << mode;
+      }
+    }
+  }
+  // A flank cut by the profile's end: no value.
+  std::vector<std::uint8_t> cut(20, 20);
+  for (int i = 0; i < 20; ++i) cut[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(20 + 200 * std::exp(-0.5 * (i - 2) * (i - 2) / 9.0)));
+  float measured = 0;
+  EXPECT_FALSE(column_skew(cut, 2, 20, 0.8f, 0.3f, {&one, 1}, 0, scratch, measured));
+}

@@ -39,6 +39,15 @@ ColumnPeak find_column_peak(std::span<const std::uint8_t> col, std::span<const s
                             float level, int max_width, std::span<const float> taps, int radius,
                             std::span<float> scratch, CentreMode mode = CentreMode::centroid, float skew = 1.0f) noexcept;
 
+// The stripe's skew (width on the +v side over the -v side) at one column profile,
+// no ground truth: smoothed with taps, the main peak within 2 rows of `near` (the
+// extractor's centre), its crossings x0 < x1 of B + hi_level (peak - B) and of
+// B + lo_level (peak - B), skew = (x1(lo) - x1(hi)) / (x0(hi) - x0(lo)): a split
+// Gaussian's sigma ratio, saturated or not, while both levels lie on the flanks.
+// False when a flank leaves the profile. scratch holds col.size() floats.
+bool column_skew(std::span<const std::uint8_t> col, int near, float background, float hi_level, float lo_level,
+                 std::span<const float> taps, int radius, std::span<float> scratch, float& skew) noexcept;
+
 // Rejects measured points that disagree with the median of their measured
 // neighbours (within `window` columns each side) by more than max_jump.
 void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept;
