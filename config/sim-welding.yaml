@@ -33,10 +33,12 @@ robot:
 vision:
   # Arc light: the first frame after a reset has no temporal minimum to vet it.
   preprocess: {arc_light: true}
-  # The realistic optics' stripe is a split Gaussian 1.7 times wider on the +v side:
-  # `centre: crossings, skew: 1.7` takes its mode; it does not teach steadily here
-  # yet (docs/weld.md), so the centroid stays.
-  stripe: {centre: crossings, skew: 1.7, steger_wide_px: 100, steger_steep_slope: 1.0}
+  # The stripe is a split Gaussian wider on the +v side: `centre: crossings` takes
+  # its mode. skew measured on this scene's own frames, no ground truth (docs/vision.md):
+  #   seam-render --scene config/scenes/weld_v_groove_welding.yaml --out F --frames 100
+  #   seam-extract --config config/sim-welding.yaml --measure-profile F/frame_*.png
+  # -> skew 1.658, spread 0.662 over 37980 columns of 100 frames.
+  stripe: {centre: crossings, skew: 1.66, steger_wide_px: 100, steger_steep_slope: 1.0}
 
 control:
   mode: look_ahead      # image_space: the chapter's law only (biased on curves: docs/weld.md)

@@ -1,6 +1,9 @@
 // seam-extract --config C.yaml [--method M] [--joint J] [--overlay DIR] IMAGE...
 // Runs the feature extractor over images in order (as a frame sequence) and
 // prints one JSON object per image, one per line.
+// seam-extract --config C.yaml --measure-profile IMAGE...: instead, measures the
+// stripe's skew on the columns the extractor found (docs/vision.md) and prints it
+// with a `stripe: {skew: X}` config line.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +20,7 @@
 #include "seamtrack/vision/overlay.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 #include "seamtrack/vision/report.hpp"
+#include "seamtrack/vision/stripe_profile.hpp"
 
 namespace {
 
@@ -40,12 +44,15 @@ int main(int argc, char** argv) {
   CLI::App app{"seam-extract: laser-stripe seam features, one JSON line per image"};
   std::string config_path, method_name, joint_name, overlay_dir;
   int overlay_width = 0;
+  bool measure_profile = false;
   std::vector<std::string> images;
   app.add_option("--config", config_path, "seamtrack YAML configuration (sensor and vision sections)")->required();
   app.add_option("--method", method_name, "second-difference | geometric-centre | auto (overrides vision.method)");
   app.add_option("--joint", joint_name, "v-groove | butt | lap | fillet | multi-pass (overrides vision.joint)");
   app.add_option("--overlay", overlay_dir, "write each frame with stripe centre, main line and features here");
   app.add_option("--overlay-width", overlay_width, "downscale overlays to at most this width (0: full size)");
+  app.add_flag("--measure-profile", measure_profile,
+               "print the stripe's measured skew (+v over -v side width, 0.8/0.3 level crossings) instead of JSON lines");
   app.add_option("images", images, "8-bit PNG/BMP frames, processed in order as a sequence")->required();
   CLI11_PARSE(app, argc, argv);
 
@@ -85,6 +92,7 @@ int main(int argc, char** argv) {
   try {
     seamtrack::vision::Pipeline pipeline(cfg.vision, cfg.sensor);
     seamtrack::vision::FrameResult result = pipeline.make_result();
+    seamtrack::vision::StripeProfileMeter meter(0);  // the raw profile: smoothing pulls the ratio towards 1
     for (const auto& path : images) {
       cv::Mat grey;
       std::string err = read_grey(path, grey);
@@ -92,11 +100,16 @@ int main(int argc, char** argv) {
         err = "image is " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) + ", the configured sensor is " +
               std::to_string(pipeline.width()) + "x" + std::to_string(pipeline.height());
       if (!err.empty()) {
-        std::cout << seamtrack::vision::error_json_line(path, err) << '\n';
+        if (measure_profile) std::fprintf(stderr, "seam-extract: %s: %s\n", path.c_str(), err.c_str());
+        else std::cout << seamtrack::vision::error_json_line(path, err) << '\n';
         continue;
       }
       if (!grey.isContinuous()) grey = grey.clone();
       pipeline.process(grey, result);
+      if (measure_profile) {
+        meter.add(seamtrack::vision::view_of(grey), result);
+        continue;
+      }
       std::cout << seamtrack::vision::to_json_line(path, result) << '\n';
       if (!overlay_dir.empty()) {
         cv::Mat ov = seamtrack::vision::draw_overlay(grey, result);
@@ -105,6 +118,16 @@ int main(int argc, char** argv) {
         const auto out = std::filesystem::path(overlay_dir) / (std::filesystem::path(path).stem().string() + ".png");
         if (!cv::imwrite(out.string(), ov)) std::fprintf(stderr, "seam-extract: cannot write %s\n", out.c_str());
       }
+    }
+    if (measure_profile) {
+      const auto sk = meter.summary();
+      if (sk.columns == 0) {
+        std::fprintf(stderr, "seam-extract: --measure-profile: no stripe column could be measured\n");
+        return 1;
+      }
+      std::printf("skew %.3f spread %.3f columns %d frames %d of %zu\n", sk.median, sk.spread, sk.columns, sk.frames,
+                  images.size());
+      std::printf("stripe: {skew: %.2f}\n", sk.median);
     }
   } catch (const seamtrack::Error& e) {
     std::fprintf(stderr, "seam-extract: %s\n", e.what());
