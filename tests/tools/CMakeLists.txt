@@ -24,3 +24,8 @@ if(TARGET seam-calib)
            ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(seam-calib.Cli PROPERTIES LABELS "calib" TIMEOUT 300)
 endif()
+if(TARGET seam-extract AND TARGET seam-render)
+  add_test(NAME seam-extract.MeasureProfile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_extract_profile.sh
+           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(seam-extract.MeasureProfile PROPERTIES LABELS "vision" TIMEOUT 120)
+endif()
