@@ -24,10 +24,17 @@ constexpr int kCornerWindowArms = 20;   // two_line_score's side length, in seco
 // Below this a fillet "root" is a bend or a glint, not two plates meeting (real frames:
 // wrong picks scored 0.02-0.08, the weakest right one, a curved member, 0.18).
 constexpr double kMinTwoLineScore = 0.1;
+// A scanned V-groove root (no edges found) below this refined confidence is refused
+// (real frames: a rounded V 0.41; a flat-bottomed valley with no crisp joint 0.15).
+constexpr double kMinScannedRootConfidence = 0.25;
 constexpr double kMinStepNoise = 8.0;   // find_step: the smallest offset, in fit residuals ...
 constexpr double kMinStepInliers = 3.0;  // ... and in RANSAC inlier widths
 constexpr double kStepMaxAngle = 0.05;  // find_step: the two sides' largest angle, rad
 inline std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
+// The point of a (not vertical) line at image column u.
+inline Vec2 on_line(const Line2& l, double u) noexcept {
+  return Vec2(u, l.point.y() + (u - l.point.x()) * l.dir.y() / l.dir.x());
+}
 }  // namespace
 
 struct Pipeline::Corner {
@@ -615,7 +622,7 @@ bool Pipeline::refine_corners(Corner* corners, int count, Line2* lines) noexcept
 // How well two straight lines, one on each side of u over a window matched to the
 // second difference's scale, explain the measured centres: corner angle times the
 // sides' coverage (holes and the stripe's ends count against it) over the fit residuals.
-double Pipeline::two_line_score(double u) const noexcept {
+double Pipeline::two_line_score(double u, Line2* sides) const noexcept {
   const auto& fc = cfg_.features;
   const double w = kCornerWindowArms * fc.d2_step_px, excl = fc.corner_exclusion_px;
   const double* b = px_.data();
@@ -632,8 +639,32 @@ double Pipeline::two_line_score(double u) const noexcept {
     side[s] = *l;
     coverage = std::min(coverage, static_cast<double>(i1 - i0) / (w - excl));
   }
+  if (sides) sides[0] = side[0], sides[1] = side[1];
   const double q_angle = std::min(1.0, angle_between(side[0], side[1]) / 0.15);
   return q_angle * coverage / (1.0 + (side[0].rms + side[1].rms) / fc.ransac_inlier_px);
+}
+
+// A groove root the turning points miss (a rounded bottom is no turning point at the
+// second difference's arm): every centre point scored by two_line_score, kept where
+// the two sides meet in a valley, i.e. their corner lies farther from the camera than
+// the sides' far ends. Returns the best point's index, or -1.
+int Pipeline::scan_groove_root() const noexcept {
+  const double w = kCornerWindowArms * cfg_.features.d2_step_px;
+  const std::size_t stride = static_cast<std::size_t>(std::max(1, cfg_.features.d2_step_px / 4));
+  int best_i = -1;
+  double best = kMinTwoLineScore;
+  for (std::size_t i = 0; i < n_points_; i += stride) {
+    Line2 side[2];
+    const double score = two_line_score(px_[i], side);
+    if (score <= best) continue;
+    const auto x = intersect(side[0], side[1], std::sin(0.03));
+    if (!x) continue;
+    const auto c = sensor_.pixel_to_camera(*x), a = sensor_.pixel_to_camera(on_line(side[0], px_[i] - w)),
+               b = sensor_.pixel_to_camera(on_line(side[1], px_[i] + w));
+    if (!c || !a || !b || c.point.norm() <= 0.5 * (a.point + b.point).norm()) continue;
+    best = score, best_i = static_cast<int>(i);
+  }
+  return best_i;
 }
 
 // A step in an otherwise straight stripe, too small for the corner pair (a thin
@@ -761,8 +792,7 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       }
       const double ul = step_only ? px_[uz(le)] : segment_end(f, lines[0], static_cast<int>(px_[uz(le)]), +1, background_);
       const double ur = step_only ? px_[uz(rs)] : segment_end(f, lines[1], static_cast<int>(px_[uz(rs)]), -1, background_);
-      auto on = [](const Line2& l, double u) { return Vec2(u, l.point.y() + (u - l.point.x()) * l.dir.y() / l.dir.x()); };
-      const Vec2 a = on(lines[0], ul), b = on(lines[1], ur);
+      const Vec2 a = on_line(lines[0], ul), b = on_line(lines[1], ur);
       const double conf = 1.0 / (1.0 + (lines[0].rms + lines[1].rms) / fc.ransac_inlier_px);
       main_ = lines[0].inliers >= lines[1].inliers ? lines[0] : lines[1];
       out.main_line = main_, out.has_main_line = true;
@@ -827,12 +857,42 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
     return true;
   }
 
+  // A V-groove whose turning points give no root and edge pair (a rounded bottom, an
+  // edge outside the frame): the root alone, where two straight sides meet in a valley,
+  // at their lines' intersection. Unsure without its edges: confidence halved.
+  auto scanned_root = [&](const char* why) {
+    const int i = scan_groove_root();
+    if (i < 0) return fail(why);
+    // A rounded bottom pulls the best split to one side of it: move the split to the
+    // sides' intersection until it settles.
+    // One that never settles has no crisp corner (a flat-bottomed valley): refused.
+    Vec2 at(px_[uz(i)], py_[uz(i)]);
+    bool settled = false;
+    for (int it = 0; it < 16 && !settled; ++it) {
+      Line2 side[2];
+      if (two_line_score(at.x(), side) < kMinTwoLineScore) break;
+      const auto x = intersect(side[0], side[1], std::sin(0.03));
+      if (!x) break;
+      settled = std::abs(x->x() - at.x()) < 1.0;
+      at = *x;
+    }
+    if (!settled) return fail(why);
+    corners[0].u = at.x(), corners[0].uv = at;
+    if (!refine_corners(corners, 1, lines) || !corners[0].refined || corners[0].confidence < kMinScannedRootConfidence)
+      return fail(why);
+    add(FeatureName::root, corners[0].uv, 0.5 * corners[0].confidence);
+    out.seam.uv = corners[0].uv;
+    return true;
+  };
+
   // Second difference: pick corners among the turning points.
   const std::size_t nc = n_candidates_;
   int step_le = -1, step_rs = -1;  // lap: a small step the corners do not resolve
-  if (nc == 0)
+  if (nc == 0) {
+    if (joint == JointType::v_groove) return scanned_root("no turning point in the stripe");
     return joint == JointType::lap && find_step(step_le, step_rs) ? pieces(step_le, step_rs, true)
                                                                   : fail("no turning point in the stripe");
+  }
   if (joint == JointType::v_groove || joint == JointType::fillet) {
     // The root: a deep candidate on the groove side (nearest the desired point, §6.3).
     double deepest = 0;
@@ -851,9 +911,8 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       const double key = fc.desired_uv ? desired_dist(cd.uv) : -(joint == JointType::v_groove ? depth : fit);
       if (key < best) best = key, root = static_cast<int>(i);
     }
-    if (root < 0)
-      return fail(joint == JointType::fillet ? "fillet: no corner that two straight plates explain"
-                                             : "no turning point on the groove side");
+    if (root < 0 && joint == JointType::v_groove) return scanned_root("no turning point on the groove side");
+    if (root < 0) return fail("fillet: no corner that two straight plates explain");
     const Candidate& rc = candidates_[uz(root)];
     if (joint == JointType::fillet) {
       corners[0].u = rc.uv.x(), corners[0].uv = rc.uv;
@@ -872,7 +931,8 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       int& side = cd.uv.x() < rc.uv.x() ? left : right;
       if (side < 0 || std::abs(cd.d2) > std::abs(candidates_[uz(side)].d2)) side = static_cast<int>(i);
     }
-    if (left < 0 || right < 0) return fail(left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root");
+    if (left < 0 || right < 0)
+      return scanned_root(left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root");
     const Candidate* pick[3] = {&candidates_[uz(left)], &rc, &candidates_[uz(right)]};
     for (int j = 0; j < 3; ++j) corners[j].u = pick[j]->uv.x(), corners[j].uv = pick[j]->uv;
     if (!refine_corners(corners, 3, lines)) return fail("v-groove: a groove side is too short to fit");

@@ -63,7 +63,8 @@ private:
   bool assemble(const ImageView& f, VisionMethod method, FrameResult& out) noexcept;
   bool refine_corners(Corner* corners, int count, Line2* segment_lines) noexcept;
   bool find_break(bool holes_only, int& left_end, int& right_start) const noexcept;
-  double two_line_score(double u) const noexcept;
+  double two_line_score(double u, Line2* sides = nullptr) const noexcept;
+  int scan_groove_root() const noexcept;
   bool find_step(int& left_end, int& right_start) const noexcept;
   double segment_end(const ImageView& f, const Line2& line, int from_col, int dir, double background) const noexcept;
   bool triangulate(FrameResult& out) noexcept;
