@@ -650,7 +650,8 @@ double Pipeline::two_line_score(double u, Line2* sides) const noexcept {
 // the sides' far ends. Returns the best point's index, or -1.
 int Pipeline::scan_groove_root() const noexcept {
   const double w = kCornerWindowArms * cfg_.features.d2_step_px;
-  const std::size_t stride = static_cast<std::size_t>(std::max(1, cfg_.features.d2_step_px / 4));
+  // Coarse: the settling in assemble() moves the split to the corner anyway.
+  const std::size_t stride = static_cast<std::size_t>(std::max(1, cfg_.features.d2_step_px / 2));
   int best_i = -1;
   double best = kMinTwoLineScore;
   for (std::size_t i = 0; i < n_points_; i += stride) {
