@@ -361,7 +361,7 @@ bool Pipeline::extract_centre(const ImageView& f, bool use_roi, FrameResult& out
     return false;
   }
   neighbour_criterion(cl, sc.neighbour_window, sc.neighbour_max_jump_px);
-  chain_filter(cl, sc.neighbour_max_jump_px, cfg_.features.min_segment_points, kChainFraction);
+  chain_filter(cl, sc.neighbour_max_jump_px, cfg_.features.min_segment_points, kChainFraction, cfg_.features.max_gap_px);
   refill_holes(f, cl);
   if (sc.steger) steger_refine(f, cl);
   interpolate_gaps(cl, sc.max_interpolation_gap_px);
@@ -932,6 +932,7 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
       int& side = cd.uv.x() < rc.uv.x() ? left : right;
       if (side < 0 || std::abs(cd.d2) > std::abs(candidates_[uz(side)].d2)) side = static_cast<int>(i);
     }
+    if ((left < 0 || right < 0) && single_bevel(rc, out)) return true;
     if (left < 0 || right < 0)
       return scanned_root(left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root");
     const Candidate* pick[3] = {&candidates_[uz(left)], &rc, &candidates_[uz(right)]};
@@ -970,6 +971,86 @@ bool Pipeline::assemble(const ImageView& f, VisionMethod method, FrameResult& ou
     return true;
   }
   return fail("joint type not handled by the second-difference method");
+}
+
+// A single-bevel groove: one side bevelled, the other square, i.e. a (nearly) vertical
+// wall that shows as a jump in the stripe right beside the root, out of the groove by
+// at least half the root's depth. Edges: where the bevel leaves the plate on its side
+// (the two lines' intersection), and the wall's top; the root is the bevel line at the
+// wall. False (nothing added) when no such wall and bevel are there.
+bool Pipeline::single_bevel(const Candidate& rc, FrameResult& out) noexcept {
+  const auto& fc = cfg_.features;
+  const double excl = fc.corner_exclusion_px, reach = kCornerWindowArms * fc.d2_step_px;
+  const double ru = rc.uv.x(), root_depth = rc.dev * groove_sign_;
+  auto depth = [&](std::size_t i) { return groove_sign_ * main_.distance(Vec2(px_[i], py_[i])); };
+  if (root_depth <= 0 || n_points_ < 2) return false;
+  // The wall: the consecutive pair within an arm of the root with the steepest rise.
+  std::size_t wall = 0;  // index of the pair's second point
+  double best = 0.5 * root_depth;
+  for (std::size_t i = 1; i < n_points_; ++i) {
+    const double du = px_[i] - px_[i - 1], rise = std::abs(depth(i) - depth(i - 1));
+    const double near_u = std::min(std::abs(px_[i - 1] - ru), std::abs(px_[i] - ru));
+    if (near_u > fc.d2_step_px || rise < 2 * du) continue;
+    const bool right_wall = px_[i - 1] >= ru - excl;  // bottom at i-1, top at i
+    const double d_bottom = depth(right_wall ? i - 1 : i), d_top = depth(right_wall ? i : i - 1);
+    if (d_bottom - d_top >= best) best = d_bottom - d_top, wall = i;
+  }
+  if (wall == 0) return false;
+  const bool right_wall = px_[wall - 1] >= ru - excl;
+  const double wu = 0.5 * (px_[wall - 1] + px_[wall]);
+  const double dir = right_wall ? -1.0 : 1.0;  // from the wall towards the bevel
+  // Points with dir * (u - from) in (lo, hi], as an index range (px_ is sorted).
+  auto range = [&](double from, double lo, double hi, std::size_t& i0, std::size_t& i1) {
+    const double a = dir > 0 ? from + lo : from - hi, b = dir > 0 ? from + hi : from - lo;
+    i0 = static_cast<std::size_t>(std::upper_bound(px_.data(), px_.data() + n_points_, a) - px_.data());
+    i1 = static_cast<std::size_t>(std::upper_bound(px_.data(), px_.data() + n_points_, b) - px_.data());
+    return i1 > i0 && static_cast<int>(i1 - i0) >= fc.min_segment_points;
+  };
+  auto fit = [&](std::size_t i0, std::size_t i1) {
+    return ransac_line({px_.data() + i0, i1 - i0}, {py_.data() + i0, i1 - i0}, fc.ransac_inlier_px,
+                       fc.ransac_iterations, {mask_.data(), i1 - i0});
+  };
+  std::size_t i0 = 0, i1 = 0;
+  // The plate beyond the wall, and the plate on the bevel's side (RANSAC: mostly plate).
+  if (!range(wu, -reach, 0.0, i0, i1)) return false;
+  const auto top_plate = fit(i0, i1);
+  if (!range(wu, excl, reach, i0, i1)) return false;
+  const auto bevel_plate = fit(i0, i1);
+  if (!top_plate || !bevel_plate) return false;
+  // Walking from the root up the bevel: its first point back on the plate.
+  const double on_plate = kMinStepInliers * fc.ransac_inlier_px;
+  double eu = -1;
+  for (std::size_t k = i0; k < i1; ++k) {
+    const std::size_t i = dir > 0 ? k : i1 - 1 - (k - i0);
+    if (dir * (px_[i] - ru) < excl) continue;
+    if (std::abs(bevel_plate->distance(Vec2(px_[i], py_[i]))) <= on_plate) {
+      eu = px_[i];
+      break;
+    }
+  }
+  if (eu < 0 || !range(ru, excl, dir * (eu - ru) - excl, i0, i1)) return false;
+  const auto bevel = fit(i0, i1);
+  if (!bevel) return false;
+  const auto edge = intersect(*bevel_plate, *bevel, std::sin(0.03));
+  // The edge lies between the bevel's first plate point (within an arm) and the root.
+  if (!edge || dir * (edge->x() - ru) <= excl || dir * (edge->x() - eu) > fc.d2_step_px) return false;
+  const Vec2 root = on_line(*bevel, wu), top = on_line(*top_plate, wu);
+  if (groove_sign_ * (main_.distance(root) - main_.distance(top)) < 0.5 * root_depth) return false;
+  const double q_fit = 1.0 / (1.0 + (bevel_plate->rms + bevel->rms + top_plate->rms) / fc.ransac_inlier_px);
+  const double q_angle = std::min(1.0, angle_between(*bevel_plate, *bevel) / 0.15);
+  const double inl = std::min({static_cast<double>(bevel->inliers) / static_cast<double>(i1 - i0), 1.0});
+  const double conf = q_fit * q_angle * inl;
+  auto add = [&](FeatureName name, const Vec2& uv, double c) {
+    Feature& ft = out.features[out.feature_count++];
+    ft.name = name, ft.uv = uv, ft.confidence = std::clamp(c, 0.0, 1.0);
+  };
+  add(FeatureName::left_edge, right_wall ? *edge : top, right_wall ? conf : 0.8 * conf);
+  add(FeatureName::right_edge, right_wall ? top : *edge, right_wall ? 0.8 * conf : conf);
+  add(FeatureName::root, root, 0.8 * conf);  // on the bevel line at the wall: inferred
+  out.seam.uv = root;
+  Line2 plates[2] = {right_wall ? *bevel_plate : *top_plate, right_wall ? *top_plate : *bevel_plate};
+  measure(plates, out);
+  return true;
 }
 
 bool Pipeline::triangulate(FrameResult& out) noexcept {

@@ -232,33 +232,59 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
   // as measured, which keeps the test symmetric.
 }
 
-void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction) noexcept {
+void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction, int bridge_gap) noexcept {
+  const auto at = [](int c) { return static_cast<std::size_t>(c); };
   // A steep or wide stripe's column cut is long and its centre jitters with speckle:
   // half the cut's width is allowed on top.
+  auto cut = [&](int a) { return line.lower[at(a)] - line.upper[at(a)]; };
   auto link = [&](int a, int b, float slope) {
-    const auto ai = static_cast<std::size_t>(a), bi = static_cast<std::size_t>(b);
-    const float dv = line.v[bi] - line.v[ai];
-    const float cut = std::max(line.lower[ai] - line.upper[ai], line.lower[bi] - line.upper[bi]);
+    const float dv = line.v[at(b)] - line.v[at(a)];
     return b - a <= 3 && std::abs(dv - slope * static_cast<float>(b - a)) <=
-                             static_cast<float>(max_jump) * static_cast<float>(b - a) + 0.5f * cut;
+                             static_cast<float>(max_jump) * static_cast<float>(b - a) + 0.5f * std::max(cut(a), cut(b));
+  };
+  // The chain from measured column `c` on: its point count and last column.
+  auto walk = [&](int c, int& end) {
+    int count = 1, prev = c;
+    float slope = 0;
+    for (int k = c + 1; k <= line.last && k - prev <= 3; ++k) {
+      if (line.state[at(k)] != CentreState::measured) continue;
+      if (!link(prev, k, slope)) break;
+      slope = 0.5f * slope + 0.5f * (line.v[at(k)] - line.v[at(prev)]) / static_cast<float>(k - prev);
+      ++count, prev = k;
+    }
+    end = prev;
+    return count;
+  };
+  // A piece across a gap of at most bridge_gap columns from a long chain, at that
+  // chain's height there (not its slope: a steep piece is not bridged), continues it.
+  auto same_height = [&](int a, int b) {
+    return b - a - 1 <= bridge_gap &&
+           std::abs(line.v[at(b)] - line.v[at(a)]) <= static_cast<float>(max_jump) + 0.5f * std::max(cut(a), cut(b));
   };
   // Pass 1: the longest chain. Pass 2: reject the chains far shorter than it.
   int longest = 0;
   for (int pass = 0; pass < 2; ++pass) {
     const int keep = std::max(min_points, static_cast<int>(min_fraction * longest));
-    int first = -1, prev = -1, count = 0;
+    int first = -1, prev = -1, count = 0, long_end = -1;
     float slope = 0;
     auto close = [&](int end) {
       if (first < 0) return;
-      if (pass == 0) longest = std::max(longest, count);
-      else if (count < keep)
-        for (int k = first; k <= end; ++k)
-          if (line.state[static_cast<std::size_t>(k)] == CentreState::measured) line.state[static_cast<std::size_t>(k)] = CentreState::rejected;
+      if (pass == 0) return void(longest = std::max(longest, count));
+      if (count >= keep) return void(long_end = end);
+      if (bridge_gap > 0 && count >= min_points) {
+        if (long_end >= 0 && same_height(long_end, first)) return;
+        int next = end + 1;
+        while (next <= line.last && next - end - 1 <= bridge_gap && line.state[at(next)] != CentreState::measured) ++next;
+        int next_end = 0;
+        if (next <= line.last && same_height(end, next) && walk(next, next_end) >= keep) return;
+      }
+      for (int k = first; k <= end; ++k)
+        if (line.state[at(k)] == CentreState::measured) line.state[at(k)] = CentreState::rejected;
     };
     for (int c = line.first; c <= line.last; ++c) {
-      if (line.state[static_cast<std::size_t>(c)] != CentreState::measured) continue;
+      if (line.state[at(c)] != CentreState::measured) continue;
       if (prev >= 0 && link(prev, c, slope)) {
-        slope = 0.5f * slope + 0.5f * (line.v[static_cast<std::size_t>(c)] - line.v[static_cast<std::size_t>(prev)]) / static_cast<float>(c - prev);
+        slope = 0.5f * slope + 0.5f * (line.v[at(c)] - line.v[at(prev)]) / static_cast<float>(c - prev);
         ++count;
       } else {
         close(prev);

@@ -51,7 +51,7 @@ const Case kCases[] = {
     {"test105_4", JointType::fillet, Expect::at, FeatureName::root, 276, kTol},
     {"test105_5", JointType::fillet, Expect::at, FeatureName::root, 605, kTol},
     {"test107", JointType::fillet, Expect::at, FeatureName::root, 629, kTol},
-    {"test108", JointType::v_groove, Expect::at_or_refuse, FeatureName::root, 1198, kTol},  // single bevel: not read
+    {"test108", JointType::v_groove, Expect::at, FeatureName::root, 1198, kTol},  // single bevel, square right side
     {"test108_blob0557b66", JointType::lap, Expect::at, FeatureName::edge, 685, kTol},
     {"test2", JointType::lap, Expect::at, FeatureName::edge, 577, kTol},
     {"test3", JointType::lap, Expect::at, FeatureName::edge, 1535 - 577, kTol},  // 180 deg copy of test2

@@ -118,6 +118,7 @@ private:
     double d2 = 0, dev = 0;
   };
   std::vector<Candidate> candidates_;
+  bool single_bevel(const Candidate& root, FrameResult& out) noexcept;
   std::size_t n_candidates_ = 0;
   Line2 main_{};
   double groove_sign_ = 1;

@@ -55,8 +55,11 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
 // Links measured points column to column (at most 2 columns missing, v within
 // max_jump per column of the chain's running slope, plus half the column cut) and rejects the chains shorter
 // than max(min_points, min_fraction x the longest): spatter streaks, glints, the
-// rim of arc glow, against the long pieces of the stripe.
-void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction) noexcept;
+// rim of arc glow, against the long pieces of the stripe. With bridge_gap > 0 a short
+// chain (still >= min_points) is kept where it continues a long chain's height across
+// a gap of at most bridge_gap columns (a plate piece cut off by dim columns).
+void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction,
+                  int bridge_gap = 0) noexcept;
 
 // Fills gaps of at most max_gap columns between measured points linearly.
 void interpolate_gaps(CentreLine& line, int max_gap) noexcept;
