@@ -117,6 +117,34 @@ TEST(NeighbourCriterion, RejectsAnIsolatedOutlierOnly) {
     EXPECT_EQ(l.state[i], i == 9 ? CentreState::rejected : CentreState::measured) << i;
 }
 
+// test108's case: a plate piece cut off by a few dim columns, too short for the 10 %
+// rule, continues the long line at its height; pieces at another height (a ghost line,
+// a reflection) or beyond the bridged gap stay rejected.
+TEST(ChainFilter, BridgesAShortPieceOnlyAtTheLongLinesHeightAcrossASmallGap) {
+  const float nan = NAN;
+  auto piece = [](std::vector<float>& v, int n, float height) { v.insert(v.end(), static_cast<std::size_t>(n), height); };
+  std::vector<float> v;
+  piece(v, 300, 100.f);  // long line
+  piece(v, 5, nan);
+  piece(v, 20, 100.5f);  // same height after a 5-column gap: kept with bridge_gap 10
+  piece(v, 5, nan);
+  piece(v, 20, 112.f);   // 12 px off the line's height: rejected
+  piece(v, 30, nan);
+  piece(v, 20, 100.f);   // the line's height, but 30 columns on: rejected with bridge_gap 10
+  auto run = [&](int bridge) {
+    auto l = line_of(v);
+    for (std::size_t i = 0; i < v.size(); ++i) l.lower[i] = 102.f, l.upper[i] = 98.f;  // a 4 px cut
+    chain_filter(l, 3.0, 8, 0.1, bridge);
+    return l;
+  };
+  const auto bridged = run(10), plain = run(0);
+  EXPECT_EQ(bridged.state[310], CentreState::measured);
+  EXPECT_EQ(plain.state[310], CentreState::rejected);
+  EXPECT_EQ(bridged.state[335], CentreState::rejected);
+  EXPECT_EQ(bridged.state[390], CentreState::rejected);
+  EXPECT_EQ(bridged.state[100], CentreState::measured);
+}
+
 TEST(InterpolateGaps, FillsShortGapsAndKeepsLongOnes) {
   const float nan = NAN;
   auto l = line_of({10, 11, nan, nan, 14, 15, nan, nan, nan, nan, nan, nan, nan, 23});
