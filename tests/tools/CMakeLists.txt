@@ -14,6 +14,9 @@ if(TARGET seamd AND TARGET up6-sim)
   add_test(NAME seamd.Weld COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seamd_weld.sh
            ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(seamd.Weld PROPERTIES LABELS "runtime;tsan" TIMEOUT 300)
+  add_test(NAME seamd.WeldingScene COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seamd_welding_scene.sh
+           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(seamd.WeldingScene PROPERTIES LABELS "runtime" TIMEOUT 300)
 endif()
 if(TARGET up6-sim AND TARGET seamctl)
   add_test(NAME robot.Cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_cli.sh ${CMAKE_BINARY_DIR}/bin)

@@ -53,20 +53,4 @@ rc=0
 [ "$rc" -eq 1 ] || fail "exit status $rc for a weld over its error bound (wanted 1)"
 grep -q '"passed": false' "$T/report2.json" || fail "report does not say failed"
 grep -q 'over weld.max_torch_error_mm' "$T/report2.json" || fail "failure reason missing"
-# The welding scene (arc light, spatter, smoke, reflections, the realistic optics)
-# in look-ahead mode: the crossings centre must keep the torch within the bounds.
-sed -e "s#scene: scenes/#scene: $SRC/config/scenes/#" -e "s#length_mm: 60#length_mm: 40#" -e "s#sink: auto #sink: plain#" \
-    "$SRC/config/sim-welding.yaml" > "$T/welding.yaml"
-rc=0
-"$BIN/seamd" --config "$T/welding.yaml" --report "$T/welding.json" > "$T/seamd.log" 2>&1 || rc=$?
-[ -f "$T/welding.json" ] || fail "welding: no report (exit $rc)"
-python3 - "$T/welding.json" <<'PY' || fail "welding report check"
-import json, sys
-r = json.load(open(sys.argv[1]))
-e = r["torch_error_mm"]
-assert r["passed"], r["failure"]
-assert e["samples"] > 20 and 0 <= e["rms"] <= 0.1 and e["max"] <= 0.3, e
-assert r["holds"] == 0, r["holds"]
-PY
-[ "$rc" -eq 0 ] || fail "welding: exit status $rc for a passing weld"
 echo "weld OK"
