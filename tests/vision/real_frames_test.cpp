@@ -20,8 +20,7 @@ namespace {
 
 enum class Expect {
   at,           // ok, the checked feature within tol of u
-  refuse,       // must be "ok": false (no joint there)
-  at_or_refuse  // not read yet: "ok": false, or ok at u (a wrong point fails)
+  refuse        // must be "ok": false (no joint there)
 };
 
 struct Case {
@@ -72,7 +71,7 @@ TEST_P(RealFrames, FeatureWhereTheReadmeSaysOrRefused) {
   Pipeline p(cfg.vision, cfg.sensor);
   FrameResult r = p.make_result();
   p.process(img, r);
-  if (c.expect == Expect::refuse || (c.expect == Expect::at_or_refuse && !r.ok())) {
+  if (c.expect == Expect::refuse) {
     EXPECT_FALSE(r.ok()) << c.frame << ": reported a feature on a frame without the joint";
     EXPECT_EQ(r.feature_count, 0u);
     return;
