@@ -18,6 +18,14 @@ option(SEAMTRACK_WERROR "Treat warnings as errors" OFF)
 option(SEAMTRACK_TESTS "Build the test suite" ON)
 option(SEAMTRACK_BENCHMARKS "Build seam-bench" ON)
 option(SEAMTRACK_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Unity builds compile each target's sources in batches: about half the CPU
+# time of a clean build (CI builds the tree three times). Sources must not
+# clash in anonymous namespaces; a clash is a compile error, never silent.
+option(SEAMTRACK_UNITY "Unity (jumbo) build of every target" OFF)
+if(SEAMTRACK_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 set(SEAMTRACK_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 
 include(GNUInstallDirs)

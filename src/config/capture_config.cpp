@@ -21,12 +21,6 @@ constexpr std::array<std::pair<SourceKind, std::string_view>, 3> kSources{{
     {SourceKind::sim, "sim"},
 }};
 
-int int_in(const Node& n, int lo, int hi) {
-  const int v = n.as<int>();
-  if (v < lo || v > hi) n.fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
 ReplayConfig parse_replay(const Node& node) {
   node.expect_map().allow_only({"dir", "video", "loop", "max_bytes"});
   ReplayConfig r;
@@ -117,14 +111,14 @@ CaptureConfig parse_capture(const Node& node, int sensor_width, int sensor_heigh
     c.device = n->as<std::string>();
     if (c.device.empty()) n->fail("must name a device node, e.g. /dev/video0");
   }
-  if (auto n = node.find("input")) c.input = int_in(*n, -1, 255);
+  if (auto n = node.find("input")) c.input = n->integer_in(-1, 255);
   // The calibration holds at one image size only.
   if (auto n = node.find("width")) {
-    if (int_in(*n, 1, 16384) != sensor_width)
+    if (n->integer_in(1, 16384) != sensor_width)
       n->fail("must equal the sensor's image width " + std::to_string(sensor_width));
   }
   if (auto n = node.find("height")) {
-    if (int_in(*n, 1, 16384) != sensor_height)
+    if (n->integer_in(1, 16384) != sensor_height)
       n->fail("must equal the sensor's image height " + std::to_string(sensor_height));
   }
   if (auto n = node.find("fps")) c.fps = n->number_in(0, 1000);
@@ -133,11 +127,11 @@ CaptureConfig parse_capture(const Node& node, int sensor_width, int sensor_heigh
     if (!f) n->fail("unsupported pixel format; expected GREY, Y10, Y16 or YUYV");
     c.pixel_format = *f;
   }
-  if (auto n = node.find("buffers")) c.buffers = int_in(*n, kMinCaptureBuffers, kMaxCaptureBuffers);
-  if (auto n = node.find("exposure_us"); n && !n->is_null()) c.exposure_us = int_in(*n, 1, 10'000'000);
-  if (auto n = node.find("gain"); n && !n->is_null()) c.gain = int_in(*n, 0, 1'000'000);
-  if (auto n = node.find("timeout_ms")) c.timeout_ms = int_in(*n, 1, 60'000);
-  if (auto n = node.find("reopen_interval_ms")) c.reopen_interval_ms = int_in(*n, 1, 60'000);
+  if (auto n = node.find("buffers")) c.buffers = n->integer_in(kMinCaptureBuffers, kMaxCaptureBuffers);
+  if (auto n = node.find("exposure_us"); n && !n->is_null()) c.exposure_us = n->integer_in(1, 10'000'000);
+  if (auto n = node.find("gain"); n && !n->is_null()) c.gain = n->integer_in(0, 1'000'000);
+  if (auto n = node.find("timeout_ms")) c.timeout_ms = n->integer_in(1, 60'000);
+  if (auto n = node.find("reopen_interval_ms")) c.reopen_interval_ms = n->integer_in(1, 60'000);
   if (auto n = node.find("replay")) c.replay = parse_replay(*n);
   if (auto n = node.find("sim")) c.sim = parse_sim(*n);
   if (c.source == SourceKind::replay && c.replay.dir.empty() && c.replay.video.empty())

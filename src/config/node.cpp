@@ -187,6 +187,12 @@ double Node::number_in(double lo, double hi) const {
   return v;
 }
 
+int Node::integer_in(int lo, int hi) const {
+  const int v = as<int>();
+  if (v < lo || v > hi) fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
 double Node::positive() const {
   const double v = as<double>();
   if (!(v > 0)) fail("must be positive");

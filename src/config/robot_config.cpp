@@ -22,12 +22,6 @@ std::string endpoint(const Node& n) {
   return s;
 }
 
-int int_in(const Node& n, int lo, int hi) {
-  const int v = n.as<int>();
-  if (v < lo || v > hi) n.fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
 // CAN IDs are written in hex (0x300) or decimal.
 unsigned can_base(const Node& n) {
   const std::string t = n.is_scalar() ? n.scalar_text() : std::string();
@@ -91,7 +85,7 @@ RobotConfig parse_robot(const Node& node) {
       for (int b : {150, 300, 600, 1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200}) ok = ok || b == c.serial_baud;
       if (!ok) n->fail("baud must be one of 150, 300, 600, 1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200");
     }
-    if (auto n = s->find("data_bits")) c.serial_data_bits = int_in(*n, 7, 8);
+    if (auto n = s->find("data_bits")) c.serial_data_bits = n->integer_in(7, 8);
     if (auto n = s->find("parity")) {
       const std::string p = n->as<std::string>();
       if (p == "none") c.serial_parity = 'N';
@@ -100,13 +94,13 @@ RobotConfig parse_robot(const Node& node) {
       else n->fail("parity must be none, even or odd");
     }
     if (auto n = s->find("stop_bits")) {
-      c.serial_stop_bits = int_in(*n, 1, 2);
+      c.serial_stop_bits = n->integer_in(1, 2);
     }
     // Controller ranges: RS034 0..10 s, RS035 0..25.5 s, RS036 0..30, RS037 0..10.
     if (auto n = s->find("timer_a_s")) c.serial_timer_a_s = n->number_in(0.01, 10.0);
     if (auto n = s->find("timer_b_s")) c.serial_timer_b_s = n->number_in(0.01, 25.5);
-    if (auto n = s->find("retry1")) c.serial_retry1 = int_in(*n, 0, 30);
-    if (auto n = s->find("retry2")) c.serial_retry2 = int_in(*n, 0, 10);
+    if (auto n = s->find("retry1")) c.serial_retry1 = n->integer_in(0, 30);
+    if (auto n = s->find("retry2")) c.serial_retry2 = n->integer_in(0, 10);
   }
   if (auto k = node.find("can")) {
     k->expect_map().allow_only({"interface", "host_base", "gateway_base", "heartbeat_s"});
@@ -118,13 +112,13 @@ RobotConfig parse_robot(const Node& node) {
     if (auto n = k->find("heartbeat_s")) c.can_heartbeat_s = n->number_in(0.005, 5.0);
   }
   if (auto n = node.find("timeout_s")) c.timeout_s = n->number_in(0.001, 30.0);
-  if (auto n = node.find("retries")) c.retries = int_in(*n, 0, 10);
+  if (auto n = node.find("retries")) c.retries = n->integer_in(0, 10);
   if (auto n = node.find("busy_backoff_s")) c.busy_backoff_s = n->number_in(0.0, 5.0);
-  if (auto n = node.find("busy_retries")) c.busy_retries = int_in(*n, 0, 1000);
+  if (auto n = node.find("busy_retries")) c.busy_retries = n->integer_in(0, 1000);
   if (auto n = node.find("link_timeout_s")) c.link_timeout_s = n->number_in(0.01, 60.0);
   if (auto n = node.find("probe_interval_s")) c.probe_interval_s = n->number_in(0.001, 60.0);
   c.hold_on_recovery = node.get<bool>("hold_on_recovery", c.hold_on_recovery);
-  if (auto n = node.find("queue")) c.queue = int_in(*n, 1, 4096);
+  if (auto n = node.find("queue")) c.queue = n->integer_in(1, 4096);
   if (c.link_timeout_s < c.timeout_s)
     (node.find("link_timeout_s") ? *node.find("link_timeout_s") : node).fail("link_timeout_s must be at least timeout_s");
   return c;

@@ -43,9 +43,7 @@ namespace {
 int int_in(const Node& map, std::string_view key, int lo, int hi, int fallback) {
   auto n = map.find(key);
   if (!n || n->is_null()) return fallback;
-  const int v = n->as<int>();
-  if (v < lo || v > hi) n->fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
+  return n->integer_in(lo, hi);
 }
 
 double num_in(const Node& map, std::string_view key, double lo, double hi, double fallback) {

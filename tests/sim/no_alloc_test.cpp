@@ -7,7 +7,7 @@
 using namespace seamtrack::sim;
 
 TEST(Renderer, RenderDoesNotAllocate) {
-  Renderer r = test::renderer(
+  Renderer r = testkit::renderer(
       "joint: {type: multi_pass, beads: {count: 2}}\n"
       "optics: {preset: realistic}\n"
       "disturbances: {arc: {}, spatter: {}, smoke: {}, reflection: {}, dirt: {}, scrap: {at: 20}}\n");

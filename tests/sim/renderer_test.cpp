@@ -30,8 +30,8 @@ std::string scene(const std::string& joint, const std::string& extra = "") {
 // of the true centre line (away from corners, where a column sees two stripe legs).
 TEST(Renderer, CleanColumnPeaksMatchTheCentreLine) {
   for (const char* joint : kJoints) {
-    Renderer r = test::renderer(scene(joint));
-    const auto f = test::render(r, r.pose_at(0));
+    Renderer r = testkit::renderer(scene(joint));
+    const auto f = testkit::render(r, r.pose_at(0));
     ASSERT_EQ(f.status, RenderStatus::ok) << joint;
     // Corners: feature points, and kinks of the centre line (bead junctions, scrap).
     std::vector<double> corner_u;
@@ -53,7 +53,7 @@ TEST(Renderer, CleanColumnPeaksMatchTheCentreLine) {
       // Steep legs are drawn row-wise; a column fit does not apply to them.
       if (std::abs(f.gt.centre_v[std::size_t(u + 1)] - f.gt.centre_v[std::size_t(u - 1)]) > 2) continue;
       if (f.gt.centre_intensity[std::size_t(u)] < 30) continue;
-      const double err = std::abs(test::column_peak(f, u) - v);
+      const double err = std::abs(testkit::column_peak(f, u) - v);
       worst = std::max(worst, err);
       ++checked;
     }
@@ -70,8 +70,8 @@ TEST(Renderer, ProjectedGroundTruthEqualsPixelGroundTruth) {
                              "twist_deg_per_m: 8}\nmotion: {start: 25}\n"};
   for (const char* path : paths)
   for (const char* joint : kJoints) {
-    Renderer r = test::renderer(scene(joint, path));
-    const auto f = test::render(r, r.pose_at(0.4));
+    Renderer r = testkit::renderer(scene(joint, path));
+    const auto f = testkit::render(r, r.pose_at(0.4));
     ASSERT_EQ(f.status, RenderStatus::ok) << joint << " " << path;
     const auto& sensor = r.sensor();
     int n = 0;
@@ -97,9 +97,9 @@ TEST(Renderer, ProjectedGroundTruthEqualsPixelGroundTruth) {
 // The centre line triangulates onto the workpiece: on the flat plate every column's
 // centre lies at world z = 0 and across the seam where the laser plane cuts it.
 TEST(Renderer, CentreLineTriangulatesOntoTheSurface) {
-  Renderer r = test::renderer(scene("{type: flat, half_width: 80}", "path: {start: [10, 20, 5]}\n"));
+  Renderer r = testkit::renderer(scene("{type: flat, half_width: 80}", "path: {start: [10, 20, 5]}\n"));
   const auto pose = r.pose_on_seam(50) * geometry::pose_from_xyz_rpy({0, 0, 0}, {0.05, -0.04, 0.1});
-  const auto f = test::render(r, pose);
+  const auto f = testkit::render(r, pose);
   ASSERT_EQ(f.status, RenderStatus::ok);
   int n = 0;
   for (int u = 0; u < f.w; ++u) {
@@ -116,10 +116,10 @@ TEST(Renderer, CentreLineTriangulatesOntoTheSurface) {
 // The features stay on the workpiece whatever the pose: with the sensor shifted and
 // tilted, the V root is still the root (world y = 0, z = -depth).
 TEST(Renderer, ArbitraryPoseSeesTheSameSeam) {
-  Renderer r = test::renderer(scene(kJoints[0]));
+  Renderer r = testkit::renderer(scene(kJoints[0]));
   for (const Vec3& off : {Vec3(0, 0, 0), Vec3(0, 3, 0), Vec3(0, -2, 4)}) {
     const auto pose = r.pose_on_seam(60) * geometry::pose_from_xyz_rpy(off, {0.02, 0.03, -0.05});
-    const auto f = test::render(r, pose);
+    const auto f = testkit::render(r, pose);
     ASSERT_EQ(f.status, RenderStatus::ok);
     const auto& root = f.gt.features[std::size_t(Feature::root)];
     EXPECT_NEAR(root.world.y(), 0, 1e-9);
@@ -127,15 +127,15 @@ TEST(Renderer, ArbitraryPoseSeesTheSameSeam) {
     EXPECT_TRUE(root.on_stripe);
   }
   // A lateral offset moves the root in the image.
-  const auto a = test::render(r, r.pose_on_seam(60));
-  const auto b = test::render(r, r.pose_on_seam(60) * geometry::pose_from_xyz_rpy({0, 0, 2}, {0, 0, 0}));
+  const auto a = testkit::render(r, r.pose_on_seam(60));
+  const auto b = testkit::render(r, r.pose_on_seam(60) * geometry::pose_from_xyz_rpy({0, 0, 2}, {0, 0, 0}));
   EXPECT_GT((a.gt.seam_point.pixel - b.gt.seam_point.pixel).norm(), 10);
 }
 
 // Through a butt joint's gap the laser finds no surface: no stripe between the edges.
 TEST(Renderer, ButtGapIsDark) {
-  Renderer r = test::renderer(scene("{type: butt, gap: 2, thickness: 6}"));
-  const auto f = test::render(r, r.pose_at(0));
+  Renderer r = testkit::renderer(scene("{type: butt, gap: 2, thickness: 6}"));
+  const auto f = testkit::render(r, r.pose_at(0));
   const auto& le = f.gt.features[std::size_t(Feature::left_edge)];
   const auto& re = f.gt.features[std::size_t(Feature::right_edge)];
   ASSERT_LT(le.pixel.x() + 10, re.pixel.x());
@@ -154,7 +154,7 @@ TEST(Renderer, ButtGapIsDark) {
 // falls to half exactly at the edge's ground truth: the lens blurs the end like any
 // edge, the end is neither cut short nor drawn long.
 namespace {
-double stripe_half_point(const test::Frame& f, const Vec2& edge, int inside) {
+double stripe_half_point(const testkit::Frame& f, const Vec2& edge, int inside) {
   // `inside` is the side of the edge the stripe lies on (-1: smaller u). The stripe's
   // line comes from the ground-truth centre 6..20 px inside the edge.
   const int ua = int(std::lround(edge.x())) + inside * 20, ub = int(std::lround(edge.x())) + inside * 6;
@@ -181,9 +181,9 @@ TEST(Renderer, StripeEndsAtTheEdgeGroundTruth) {
   const std::string quiet = "optics: {read_noise: 0, shot_noise: 0}\n";
   for (const char* joint : {"{type: butt, gap: 2, thickness: 6}", "{type: butt, gap: 3, thickness: 6, mismatch: 1}",
                             "{type: lap, thickness: 4}"}) {
-    Renderer r = test::renderer(scene(joint, quiet));
+    Renderer r = testkit::renderer(scene(joint, quiet));
     for (double t : {0.0, 0.37, 0.81}) {
-      const auto f = test::render(r, r.pose_at(t));
+      const auto f = testkit::render(r, r.pose_at(t));
       ASSERT_EQ(f.status, RenderStatus::ok);
       const auto& le = f.gt.features[std::size_t(Feature::left_edge)];
       ASSERT_TRUE(le.on_stripe) << joint;
@@ -198,8 +198,8 @@ TEST(Renderer, StripeEndsAtTheEdgeGroundTruth) {
 
 // A step block's top corners are lit and seen even where the side face is not.
 TEST(Renderer, StepCornersAreOnTheStripe) {
-  Renderer r = test::renderer(scene("{type: step, height: 6, width: 16}"));
-  const auto f = test::render(r, r.pose_at(0));
+  Renderer r = testkit::renderer(scene("{type: step, height: 6, width: 16}"));
+  const auto f = testkit::render(r, r.pose_at(0));
   EXPECT_TRUE(f.gt.features[std::size_t(Feature::left_edge)].on_stripe);
   EXPECT_TRUE(f.gt.features[std::size_t(Feature::right_edge)].on_stripe);
 }
@@ -207,11 +207,11 @@ TEST(Renderer, StepCornersAreOnTheStripe) {
 // Occlusion: tilting the sensor about the seam until one groove wall hides the root
 // turns the root off the stripe, and the columns there lose their centre line.
 TEST(Renderer, GrooveWallsOccludeTheRoot) {
-  Renderer r = test::renderer(scene("{type: v_groove, included_angle_deg: 40, depth: 12}"));
-  const auto straight = test::render(r, r.pose_on_seam(60));
+  Renderer r = testkit::renderer(scene("{type: v_groove, included_angle_deg: 40, depth: 12}"));
+  const auto straight = testkit::render(r, r.pose_on_seam(60));
   EXPECT_TRUE(straight.gt.features[std::size_t(Feature::root)].on_stripe);
   // Roll the sensor 35 deg about the seam tangent: the camera looks across the groove.
-  const auto tilted = test::render(r, r.path().frame(60).pose() * geometry::pose_from_xyz_rpy({0, 0, 0}, {0.6, 0, 0}) *
+  const auto tilted = testkit::render(r, r.path().frame(60).pose() * geometry::pose_from_xyz_rpy({0, 0, 0}, {0.6, 0, 0}) *
                                           r.path().frame(60).pose().inverse() * r.pose_on_seam(60));
   ASSERT_EQ(tilted.status, RenderStatus::ok);
   EXPECT_FALSE(tilted.gt.features[std::size_t(Feature::root)].on_stripe);
@@ -223,23 +223,23 @@ TEST(Renderer, SeedReproducesFramesBitForBit) {
   const std::string noisy =
       "optics: {preset: realistic}\n"
       "disturbances: {arc: {}, spatter: {}, smoke: {}, reflection: {}, dirt: {patches_per_m: 40}, scrap: {at: 20}}\n";
-  Renderer a = test::renderer(scene(kJoints[5], noisy)), b = test::renderer(scene(kJoints[5], noisy));
-  const auto fa = test::render(a, a.pose_at(0.2), 5), fb = test::render(b, b.pose_at(0.2), 5);
+  Renderer a = testkit::renderer(scene(kJoints[5], noisy)), b = testkit::renderer(scene(kJoints[5], noisy));
+  const auto fa = testkit::render(a, a.pose_at(0.2), 5), fb = testkit::render(b, b.pose_at(0.2), 5);
   EXPECT_EQ(fa.pixels, fb.pixels);
   EXPECT_TRUE(fa.gt.arc_on);
-  const auto fc = test::render(a, a.pose_at(0.2), 6);
+  const auto fc = testkit::render(a, a.pose_at(0.2), 6);
   EXPECT_NE(fa.pixels, fc.pixels);
-  Renderer c = test::renderer("seed: 8\njoint: " + std::string(kJoints[5]) + "\n" + noisy);
-  EXPECT_NE(fa.pixels, test::render(c, c.pose_at(0.2), 5).pixels);
+  Renderer c = testkit::renderer("seed: 8\njoint: " + std::string(kJoints[5]) + "\n" + noisy);
+  EXPECT_NE(fa.pixels, testkit::render(c, c.pose_at(0.2), 5).pixels);
   // And re-rendering with the same renderer gives the same frame again (no hidden state).
-  EXPECT_EQ(fa.pixels, test::render(a, a.pose_at(0.2), 5).pixels);
+  EXPECT_EQ(fa.pixels, testkit::render(a, a.pose_at(0.2), 5).pixels);
 }
 
 // Multi-pass: the geometric centre (32) of a symmetric groove lies on the seam's
 // centre plane, and its foot on the main vector between the edges.
 TEST(Renderer, MultiPassCentreIsTheGroovesMiddle) {
-  Renderer r = test::renderer(scene(kJoints[5]));
-  const auto f = test::render(r, r.pose_on_seam(60));
+  Renderer r = testkit::renderer(scene(kJoints[5]));
+  const auto f = testkit::render(r, r.pose_on_seam(60));
   const auto& foot = f.gt.features[std::size_t(Feature::centre_foot)];
   const auto& centre = f.gt.features[std::size_t(Feature::centre)];
   ASSERT_TRUE(foot.defined && centre.defined);
@@ -275,7 +275,7 @@ TEST(Renderer, MultiPassCentreIsTheGroovesMiddle) {
 }
 
 TEST(Renderer, RejectsBadPosesAndImages) {
-  Renderer r = test::renderer(scene(kJoints[0]));
+  Renderer r = testkit::renderer(scene(kJoints[0]));
   auto gt = r.make_ground_truth();
   std::vector<std::uint8_t> px(std::size_t(r.width()) * std::size_t(r.height()));
   geometry::Pose bad = r.pose_at(0);

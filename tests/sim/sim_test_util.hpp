@@ -7,7 +7,7 @@
 
 #include "seamtrack/sim/renderer.hpp"
 
-namespace seamtrack::sim::test {
+namespace seamtrack::sim::testkit {
 
 struct Frame {
   std::vector<std::uint8_t> pixels;
@@ -40,4 +40,4 @@ inline double column_peak(const Frame& f, int u) {
   return den < 0 ? best + 0.5 * (a - c) / den : best;
 }
 
-}  // namespace seamtrack::sim::test
+}  // namespace seamtrack::sim::testkit

@@ -7,8 +7,8 @@
 using namespace seamtrack::sim;
 
 TEST(StripeStats, MeasuresWidthSaturationAndBackground) {
-  Renderer r = test::renderer("joint: {type: flat}\noptics: {fwhm_px: 5, peak: 200}\n");
-  auto f = test::render(r, r.pose_at(0));
+  Renderer r = testkit::renderer("joint: {type: flat}\noptics: {fwhm_px: 5, peak: 200}\n");
+  auto f = testkit::render(r, r.pose_at(0));
   auto st = measure_stripe({f.pixels.data(), f.w, f.h, f.w});
   EXPECT_EQ(st.columns, f.w);
   // A column cuts the tilted stripe slightly obliquely, so it reads a little wider.
@@ -20,8 +20,8 @@ TEST(StripeStats, MeasuresWidthSaturationAndBackground) {
   EXPECT_LT(st.centre_jitter, 0.05);
   EXPECT_EQ(st.ghost_columns, 0);
 
-  Renderer s = test::renderer("joint: {type: flat}\noptics: {fwhm_px: 5, peak: 600, ghost: {ratio: 0.1, offset_px: 16}}\n");
-  f = test::render(s, s.pose_at(0));
+  Renderer s = testkit::renderer("joint: {type: flat}\noptics: {fwhm_px: 5, peak: 600, ghost: {ratio: 0.1, offset_px: 16}}\n");
+  f = testkit::render(s, s.pose_at(0));
   st = measure_stripe({f.pixels.data(), f.w, f.h, f.w});
   EXPECT_EQ(st.saturated_columns, 1.0);
   EXPECT_GE(st.flat_top_median, 3);
@@ -31,8 +31,8 @@ TEST(StripeStats, MeasuresWidthSaturationAndBackground) {
 
 // Camera blur adds in quadrature to the stripe width; gain scales the signal.
 TEST(StripeStats, BlurWidensAndGainScales) {
-  Renderer r = test::renderer("joint: {type: flat}\noptics: {fwhm_px: 3, peak: 200, blur_px: 2, gain: 0.5}\n");
-  auto f = test::render(r, r.pose_at(0));
+  Renderer r = testkit::renderer("joint: {type: flat}\noptics: {fwhm_px: 3, peak: 200, blur_px: 2, gain: 0.5}\n");
+  auto f = testkit::render(r, r.pose_at(0));
   const auto st = measure_stripe({f.pixels.data(), f.w, f.h, f.w});
   const double sigma = std::sqrt(std::pow(3 / 2.3548, 2) + 4);
   EXPECT_NEAR(st.fwhm_median, 2.3548 * sigma, 0.35);

@@ -6,6 +6,11 @@ target_compile_options(seamtrack_options INTERFACE
 if(SEAMTRACK_WERROR)
   target_compile_options(seamtrack_options INTERFACE -Werror)
 endif()
+# In a unity batch every source but the first is an included file, so GCC
+# reports test fixtures in anonymous namespaces as subobject linkage.
+if(SEAMTRACK_UNITY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(seamtrack_options INTERFACE -Wno-subobject-linkage)
+endif()
 if(SEAMTRACK_SANITIZE)
   target_compile_options(seamtrack_options INTERFACE
     -fsanitize=${SEAMTRACK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

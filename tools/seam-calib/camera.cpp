@@ -11,13 +11,13 @@
 namespace seamtrack::tools {
 namespace {
 
-struct Args {
+struct CameraArgs {
   std::string images, board = "chessboard:9x6:10mm", config;
   calib::CameraCalibOptions o;
   Outputs out;
 };
 
-void run(const Args& a) {
+void run_camera(const CameraArgs& a) {
   const auto board = calib::parse_board(a.board);
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(a.images)) {
@@ -61,7 +61,7 @@ void run(const Args& a) {
 }  // namespace
 
 void add_camera(CLI::App& app) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<CameraArgs>();
   CLI::App* c = app.add_subcommand("camera", "camera intrinsics and distortion from chessboard images");
   c->add_option("--images", a->images, "directory of chessboard images")->required()->check(CLI::ExistingDirectory);
   c->add_option("--board", a->board, "chessboard:COLSxROWS:SIZEmm (inner corners)");
@@ -70,7 +70,7 @@ void add_camera(CLI::App& app) {
   c->add_option("--max-view-rms", a->o.max_view_rms_px, "reject views reprojecting worse than this, px");
   c->add_option("--min-coverage", a->o.min_coverage, "warn below this fraction of image cells covered");
   a->out.add(c);
-  c->callback([a] { run(*a); });
+  c->callback([a] { run_camera(*a); });
 }
 
 }  // namespace seamtrack::tools

@@ -13,7 +13,7 @@ namespace seamtrack::tools {
 namespace {
 int g_exit = 0;
 
-struct Args {
+struct CheckGainsArgs {
   std::string config;
   std::string kp, ki, kd = "0";
   double tr = 0;
@@ -32,7 +32,7 @@ nlohmann::json report_json(const geometry::StabilityReport& r) {
            {{r.reduced_loop_gain(0, 0), r.reduced_loop_gain(0, 1)}, {r.reduced_loop_gain(1, 0), r.reduced_loop_gain(1, 1)}}}};
 }
 
-void run(const Args& a) {
+void run_check_gains(const CheckGainsArgs& a) {
   const config::Config cfg = config::load_config(a.config);
   calib::GainCheckOptions o;
   try {
@@ -72,7 +72,7 @@ int exit_code() { return g_exit; }
 void set_exit_code(int code) { g_exit = code; }
 
 void add_check_gains(CLI::App& app) {
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<CheckGainsArgs>();
   CLI::App* c = app.add_subcommand("check-gains", "evaluate the stability conditions (49) for PID gains");
   c->add_option("--config", args->config, "config file with the sensor section")->required()->check(CLI::ExistingFile);
   c->add_option("--kp", args->kp, "Kp: scalar, 3 diagonal values or 9 row-major (comma-separated)")->required();
@@ -97,7 +97,7 @@ void add_check_gains(CLI::App& app) {
   c->add_option("--samples", args->unc.samples, "true sensors sampled within the bounds")->check(CLI::PositiveNumber);
   c->add_option("--seed", args->unc.seed, "random seed for the samples");
   c->add_flag("--json", args->json, "print JSON");
-  c->callback([args] { run(*args); });
+  c->callback([args] { run_check_gains(*args); });
 }
 
 }  // namespace seamtrack::tools

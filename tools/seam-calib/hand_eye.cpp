@@ -9,12 +9,12 @@
 namespace seamtrack::tools {
 namespace {
 
-struct Args {
+struct HandEyeArgs {
   std::string session, config, board, method;
   Outputs out;
 };
 
-void run(const Args& a) {
+void run_hand_eye(const HandEyeArgs& a) {
   const auto s = calib::load_session(a.session);
   config::SensorConfig sensor = a.config.empty() ? config::chapter_sensor() : calib::load_sensor(a.config);
   const geometry::Camera cam(sensor.intrinsics, sensor.distortion);
@@ -79,7 +79,7 @@ void run(const Args& a) {
 }  // namespace
 
 void add_hand_eye(CLI::App& app) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<HandEyeArgs>();
   CLI::App* c = app.add_subcommand("hand-eye", "hand-eye transform eTc (OpenCV calibrateHandEye: Tsai, Park, Daniilidis)");
   c->add_option("--session", a->session, "session YAML with board views (robot pose + image or target pose)")
       ->required()->check(CLI::ExistingFile);
@@ -88,7 +88,7 @@ void add_hand_eye(CLI::App& app) {
   c->add_option("--method", a->method, "method written to sensor.yaml (default: smallest residual)")
       ->check(CLI::IsMember({"Tsai", "Park", "Daniilidis"}));
   a->out.add(c);
-  c->callback([a] { run(*a); });
+  c->callback([a] { run_hand_eye(*a); });
 }
 
 }  // namespace seamtrack::tools

@@ -8,14 +8,14 @@
 namespace seamtrack::tools {
 namespace {
 
-struct Args {
+struct LaserPlaneArgs {
   std::string session, config, method = "rotation", scale = "break-points";
   double distance = 0, height = 0;
   calib::LaserCalibOptions o;
   Outputs out;
 };
 
-void run(Args& a) {
+void run_laser_plane(LaserPlaneArgs& a) {
   const calib::Session s = calib::load_session(a.session);
   config::SensorConfig sensor = a.config.empty() ? config::chapter_sensor() : calib::load_sensor(a.config);
   a.o.method = a.method == "planes" ? calib::PlaneMethod::planes : calib::PlaneMethod::rotation;
@@ -66,7 +66,7 @@ void run(Args& a) {
 }  // namespace
 
 void add_laser_plane(CLI::App& app) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<LaserPlaneArgs>();
   CLI::App* c = app.add_subcommand("laser-plane", "calibrate the laser plane (rotation method of §3.1, or planes)");
   c->add_option("--session", a->session, "session YAML (docs/calibration.md)")->required()->check(CLI::ExistingFile);
   c->add_option("--config", a->config, "config with the calibrated camera and hand-eye (default: the chapter's)")
@@ -82,7 +82,7 @@ void add_laser_plane(CLI::App& app) {
   c->add_option("--max-lens-spread", a->o.rotation.max_lens_centre_spread_mm, "rotation: tolerated lens-centre motion, mm");
   c->add_option("--ransac-mm", a->o.fit.inlier_mm, "planes: RANSAC inlier threshold, mm");
   a->out.add(c);
-  c->callback([a] { run(*a); });
+  c->callback([a] { run_laser_plane(*a); });
 }
 
 }  // namespace seamtrack::tools

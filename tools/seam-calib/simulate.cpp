@@ -9,7 +9,7 @@
 namespace seamtrack::tools {
 namespace {
 
-struct Args {
+struct SimulateArgs {
   std::string kind, out, config;
   std::uint64_t seed = 1;
   double noise = 0.2;
@@ -18,7 +18,7 @@ struct Args {
   bool force = false;
 };
 
-void run(const Args& a) {
+void run_simulate(const SimulateArgs& a) {
   const config::SensorConfig truth = a.config.empty() ? config::chapter_sensor() : calib::load_sensor(a.config);
   calib::Session s;
   if (a.kind == "laser") {
@@ -72,7 +72,7 @@ void sweep(const SweepArgs& a) {
 }  // namespace
 
 void add_simulate(CLI::App& app) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<SimulateArgs>();
   CLI::App* c = app.add_subcommand("simulate", "write a simulated calibration session with known truth");
   c->add_option("kind", a->kind, "laser, camera, hand-eye or seam")->required()
       ->check(CLI::IsMember({"laser", "camera", "hand-eye", "seam"}));
@@ -83,7 +83,7 @@ void add_simulate(CLI::App& app) {
   c->add_flag("--images", a->images, "laser: render stripe images (points found by the extractor) instead of point lists");
   c->add_option("--views", a->views, "number of views (default per kind)");
   c->add_flag("--force", a->force, "overwrite an existing session");
-  c->callback([a] { run(*a); });
+  c->callback([a] { run_simulate(*a); });
 
   auto s = std::make_shared<SweepArgs>();
   CLI::App* w = app.add_subcommand("sweep", "laser-plane methods against pixel noise and an error in d (simulated)");

@@ -9,13 +9,13 @@
 namespace seamtrack::tools {
 namespace {
 
-struct Args {
+struct VerifyArgs {
   std::string session, config;
   double tolerance = 0.2;
   Outputs out;
 };
 
-void run(const Args& a) {
+void run_verify(const VerifyArgs& a) {
   const auto s = calib::load_session(a.session);
   config::SensorConfig sensor = config::chapter_sensor();
   config::VisionConfig vision;
@@ -47,13 +47,13 @@ void run(const Args& a) {
 }  // namespace
 
 void add_verify(CLI::App& app) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<VerifyArgs>();
   CLI::App* c = app.add_subcommand("verify", "measure a V-groove along the seam in the world frame (§3.2.2, Table 1)");
   c->add_option("--session", a->session, "session YAML with seam views")->required()->check(CLI::ExistingFile);
   c->add_option("--config", a->config, "config with the calibrated sensor (and vision settings)")->check(CLI::ExistingFile);
   c->add_option("--tolerance", a->tolerance, "pass/fail bound on the error against truth, mm");
   a->out.add(c);
-  c->callback([a] { run(*a); });
+  c->callback([a] { run_verify(*a); });
 }
 
 }  // namespace seamtrack::tools

@@ -4,6 +4,11 @@
 #   SANITIZE    '' (default), 'address,undefined' or 'thread'
 #   CTEST_ARGS  extra ctest arguments (e.g. -L geometry)
 #   TARGETS     build only these targets (default: all)
+#   JOBS        parallel compile and test jobs (default: nproc)
+#   DEBUG_FLAGS debug-info flags (default: -g0, -g1 under sanitizers: line tables
+#               for their reports); -g for a tree to debug in
+#   UNITY       ON (default) compiles each target in batches of sources, OFF
+#               one source at a time; the build-time figures: docs/testing.md
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -13,9 +18,17 @@ BUILD_DIR=${BUILD_DIR:-build}
 SANITIZE=${SANITIZE:-}
 JOBS=${JOBS:-$(nproc)}
 
-# Sanitizer builds skip the benchmark program: it runs no test.
+UNITY=${UNITY:-ON}
+
+# Sanitizer builds skip the benchmark program (it runs no test) and keep line
+# tables for their reports.
 BENCH=ON
-[ -n "$SANITIZE" ] && BENCH=OFF
+DEFAULT_DEBUG=-g0
+if [ -n "$SANITIZE" ]; then
+  BENCH=OFF
+  DEFAULT_DEBUG=-g1
+fi
+DEBUG_FLAGS=${DEBUG_FLAGS:-$DEFAULT_DEBUG}
 # ccache, where installed, only speeds up rebuilds; nothing needs it.
 LAUNCHER=()
 if command -v ccache >/dev/null; then
@@ -23,6 +36,7 @@ if command -v ccache >/dev/null; then
   LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${LAUNCHER[@]}" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 $DEBUG_FLAGS -DNDEBUG" -DSEAMTRACK_UNITY="$UNITY" \
   -DSEAMTRACK_WERROR=ON -DSEAMTRACK_SANITIZE="$SANITIZE" -DSEAMTRACK_BENCHMARKS="$BENCH"
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j "$JOBS" ${TARGETS:+--target $TARGETS}

@@ -61,6 +61,7 @@ public:
 
   // A number in [lo, hi]; the reason names the range.
   double number_in(double lo, double hi) const;
+  int integer_in(int lo, int hi) const;
   double positive() const;
 
   // Throws a ConfigError located at this node.
