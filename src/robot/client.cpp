@@ -101,6 +101,7 @@ bool RobotClient::enqueue_internal(Request::Kind k, bool on, TimePoint now) noex
   current_.submitted = now;
   in_flight_ = true;
   attempts_ = busy_tries_ = 0;
+  bad_answers_at_start_ = channel_->bad_answers();
   waiting_busy_ = false;
   transmit(false, now);
   return true;
@@ -117,6 +118,7 @@ void RobotClient::start_next(TimePoint now) noexcept {
   current_ = p;
   in_flight_ = true;
   attempts_ = busy_tries_ = 0;
+  bad_answers_at_start_ = channel_->bad_answers();
   waiting_busy_ = false;
   transmit(false, now);
 }
@@ -224,6 +226,9 @@ void RobotClient::finish(Outcome o, const Completion& c, TimePoint now) noexcept
   // Resends after 'manipulator operating' are the controller being busy, not
   // the link losing anything: only the other resends degrade it.
   const int link_attempts = attempts - busy_tries_;
+  // Answers that failed validation while this request was out: the line is
+  // corrupting data, even if a good copy got through in the end.
+  const bool corrupted = channel_->bad_answers() != bad_answers_at_start_;
 
   if (answered && link_ == LinkState::down) {
     // First answer after a loss: hold the robot before anything else runs.
@@ -238,13 +243,13 @@ void RobotClient::finish(Outcome o, const Completion& c, TimePoint now) noexcept
       set_link(LinkState::up, LinkReason::recovered, now);
     }
   } else if (link_ != LinkState::down) {
-    if (ok && link_attempts <= 1) {
+    if (ok && link_attempts <= 1 && !corrupted) {
       if (link_ != LinkState::up || reason_ != LinkReason::none) set_link(LinkState::up, LinkReason::none, now);
     } else if (ok) {
-      set_link(LinkState::degraded, LinkReason::retransmissions, now);
+      set_link(LinkState::degraded, corrupted ? LinkReason::bad_answers : LinkReason::retransmissions, now);
     } else if (o == Outcome::timeout || o == Outcome::unknown) {
       ++consecutive_failures_;
-      set_link(LinkState::degraded, LinkReason::timeouts, now);
+      set_link(LinkState::degraded, corrupted ? LinkReason::bad_answers : LinkReason::timeouts, now);
     } else if (o == Outcome::not_sent) {
       set_link(LinkState::degraded, LinkReason::not_sent, now);
     }

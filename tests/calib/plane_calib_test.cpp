@@ -132,8 +132,9 @@ TEST(MethodComparison, NoiseAndDistanceErrorDegradeAsDocumented) {
   ASSERT_EQ(d.size(), 2u);
   EXPECT_NEAR(d[1].rotation.distance_pct_mean, 1.0, 0.1);
   EXPECT_LT(d[0].rotation.distance_pct_mean, 0.1);
-  EXPECT_DOUBLE_EQ(d[1].rotation.normal_deg_mean, d[0].rotation.normal_deg_mean);
-  EXPECT_DOUBLE_EQ(d[1].planes.distance_pct_mean, d[0].planes.distance_pct_mean);
+  // Equal up to rounding (the fit's arithmetic changes with d; clang and GCC round differently).
+  EXPECT_NEAR(d[1].rotation.normal_deg_mean, d[0].rotation.normal_deg_mean, 1e-8 * d[0].rotation.normal_deg_mean);
+  EXPECT_NEAR(d[1].planes.distance_pct_mean, d[0].planes.distance_pct_mean, 1e-8 * d[0].planes.distance_pct_mean);
   for (const auto& r : noise)
     std::printf("noise %.1f px: rotation %.4f deg %.4f %%, planes %.4f deg %.4f %% (means of 3)\n", r.noise_px,
                 r.rotation.normal_deg_mean, r.rotation.distance_pct_mean, r.planes.normal_deg_mean, r.planes.distance_pct_mean);

@@ -5,6 +5,7 @@
 
 #include <deque>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "seamtrack/robot/client.hpp"
@@ -24,6 +25,7 @@ struct Wire {
   std::deque<Completion> answers;  // delivered at the next on_timer
   SendResult next_send = SendResult::sent;
   bool moves_retransmittable = true;
+  int corrupt = 0;  // answers that fail validation, counted by the channel at the next on_timer
   int abandoned = 0;
 };
 
@@ -38,6 +40,7 @@ public:
   }
   void on_readable(TimePoint) noexcept override {}
   bool take_completion(Completion& out) noexcept override {
+    bad_answers_ += std::uint64_t(std::exchange(w_.corrupt, 0));
     if (w_.answers.empty()) return false;
     out = w_.answers.front();
     w_.answers.pop_front();
@@ -136,6 +139,38 @@ TEST(Client, LinkStateNamesItsReasons) {
   f.step();
   EXPECT_EQ(f.client.link_state(), LinkState::up);
 
+  // A corrupt answer before the good one, even at the first attempt: the line
+  // is damaging data. The next clean answer clears it.
+  h = f.client.read_status(f.now);
+  f.wire.corrupt = 1;
+  f.answer();
+  f.step();
+  EXPECT_EQ(f.result(h)->outcome, Outcome::ok);
+  EXPECT_EQ(f.result(h)->attempts, 1);
+  EXPECT_EQ(f.client.link_state(), LinkState::degraded);
+  EXPECT_EQ(f.client.link_reason(), LinkReason::bad_answers);
+  EXPECT_STREQ(to_string(f.client.link_reason()), "invalid answers");
+  h = f.client.read_status(f.now);
+  f.answer();
+  f.step();
+  EXPECT_EQ(f.client.link_state(), LinkState::up);
+  EXPECT_EQ(f.client.link_reason(), LinkReason::none);
+
+  // Only corrupt answers, then the timeout: still named as invalid answers.
+  h = f.client.read_status(f.now);
+  for (int i = 0; i < 200 && !f.result(h); ++i) {
+    f.wire.corrupt = 1;
+    f.step();
+  }
+  ASSERT_NE(f.result(h), nullptr);
+  EXPECT_EQ(f.result(h)->outcome, Outcome::timeout);
+  EXPECT_EQ(f.client.link_state(), LinkState::degraded);
+  EXPECT_EQ(f.client.link_reason(), LinkReason::bad_answers);
+  h = f.client.read_status(f.now);
+  f.answer();
+  f.step();
+  EXPECT_EQ(f.client.link_state(), LinkState::up);
+
   // 'Manipulator operating' is the controller being busy: resent as a new request
   // after the back-off, and the link stays up.
   h = f.client.submit_move(small_move(), f.now);
@@ -164,6 +199,7 @@ TEST(Client, LinkStateNamesItsReasons) {
 
   // A move the channel cannot resend safely (TCP, BSC): one transmission, then
   // 'unknown', never a second copy.
+  f.wire.abandoned = 0;
   f.wire.moves_retransmittable = false;
   h = f.client.submit_move(small_move(), f.now);
   for (int i = 0; i < 60; ++i) f.step();  // past the timeout, before the idle probe

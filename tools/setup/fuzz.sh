@@ -18,6 +18,7 @@ JOBS=${JOBS:-2}
 # Line tables only: enough for the sanitizers' reports, a fraction of -g's cost.
 CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" -DSEAMTRACK_UNITY="${UNITY:-ON}" \
+  $(command -v ld.lld >/dev/null && echo -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld) \
   -DSEAMTRACK_FUZZ=ON -DSEAMTRACK_BENCHMARKS=OFF >/dev/null
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j "$JOBS" --target $(for t in $TARGETS; do printf 'fuzz-%s ' "$t"; done)

@@ -35,7 +35,10 @@ if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
   LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${LAUNCHER[@]}" \
+# lld links the ~40 executables several times faster than ld.bfd.
+LINKER=()
+command -v ld.lld >/dev/null && LINKER=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld)
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${LAUNCHER[@]}" "${LINKER[@]}" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 $DEBUG_FLAGS -DNDEBUG" -DSEAMTRACK_UNITY="$UNITY" \
   -DSEAMTRACK_WERROR=ON -DSEAMTRACK_SANITIZE="$SANITIZE" -DSEAMTRACK_BENCHMARKS="$BENCH"
 # shellcheck disable=SC2086

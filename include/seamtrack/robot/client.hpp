@@ -108,6 +108,7 @@ private:
   bool in_flight_ = false;
   Pending current_{};
   int attempts_ = 0, busy_tries_ = 0;
+  std::uint64_t bad_answers_at_start_ = 0;  // the channel's count when the request started
   TimePoint deadline_{}, resend_at_ = TimePoint::max();
   bool waiting_busy_ = false;
   bool resend_same_ = false;  // the pending resend is a retransmission

@@ -174,7 +174,7 @@ private:
   // Servo-thread state.
   RobotSnapshot robot_{};
   std::uint64_t command_seq_ = 0;
-  std::int64_t last_frame_ns_ = 0, last_wake_ns_ = 0;
+  std::int64_t last_wake_ns_ = 0;
 
   // Statistics (written by the real-time threads, read by status).
   LatencyHistogram vision_hist_, control_hist_, frame_to_command_hist_, servo_period_hist_, robot_rtt_hist_;
