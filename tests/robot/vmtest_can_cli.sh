@@ -27,7 +27,10 @@ stop_sim() {  # expected moves executed
   grep -q "^up6-sim: $1 moves executed" "$T/sim.err" || fail "want $1 moves executed"
   pass "up6-sim stopped cleanly, $1 moves executed"
 }
-CAN=(--transport can --interface "$IFACE")
+# 1 s per attempt (link timeout 3 s): the guest freezes for up to ~1 s on a loaded
+# host, and a session whose link went down meanwhile holds the robot on recovery
+# (docs/protocol.md), which would refuse the next jog.
+CAN=(--transport can --interface "$IFACE" --timeout 1)
 run() {  # expected-exit-code pattern args...
   local want=$1 pat=$2; shift 2
   local rc

@@ -42,6 +42,12 @@ check_prefix() {
   echo "prefix $prefix: $(cd "$root" && find . -type f | wc -l) files, ExecStart=${exec_line#ExecStart=}"
 }
 
+# Without --config, the built seamd reads the configuration under the configured prefix.
+configured=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$BUILD/CMakeCache.txt")
+if [ "$configured" = /usr ]; then want=/etc; else want=$configured/etc; fi
+"$BUILD/bin/seamd" --help | grep -qF "$want/seamtrack/seamtrack.yaml" \
+  || fail "seamd's default --config is not $want/seamtrack/seamtrack.yaml: $("$BUILD/bin/seamd" --help | grep -e --config)"
+
 check_prefix /usr /etc usr
 check_prefix /usr/local /usr/local/etc usrlocal
 echo "1 passed, 0 failed"

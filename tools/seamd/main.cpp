@@ -22,13 +22,13 @@ using namespace seamtrack;
 
 int main(int argc, char** argv) {
   CLI::App app{"seamd: laser-vision seam-tracking daemon"};
-  std::string config_path = "/etc/seamtrack/seamtrack.yaml";
+  std::string config_path = SEAMD_DEFAULT_CONFIG;
   runtime::DaemonOptions opts;
   bool check = false;
   std::string report, record_dir;
   int record_decimation = -1;
   std::string replay_dir;
-  app.add_option("--config", config_path, "configuration file (docs/config.md)");
+  app.add_option("--config", config_path, "configuration file (docs/config.md)")->capture_default_str();
   app.add_option("--socket", opts.socket_override, "status socket path (overrides status.socket)");
   app.add_flag("--check-config", check, "load and validate the configuration, then exit");
   app.add_option("--report", report,
