@@ -87,6 +87,13 @@ struct Fixture {
     Result r;
     while (client.poll_result(r)) results.push_back(r);
   }
+  // A status read answered at the first attempt: the way back up.
+  std::uint32_t clean_status() {
+    const std::uint32_t h = client.read_status(now);
+    answer();
+    step();
+    return h;
+  }
   const Result* result(std::uint32_t h) const {
     for (const auto& r : results)
       if (r.handle == h) return &r;
@@ -114,9 +121,7 @@ TEST(Client, LinkStateNamesItsReasons) {
   EXPECT_EQ(f.client.link_reason(), LinkReason::starting);
 
   // Answered at the first attempt: up.
-  auto h = f.client.read_status(f.now);
-  f.answer();
-  f.step();
+  auto h = f.clean_status();
   ASSERT_NE(f.result(h), nullptr);
   EXPECT_EQ(f.client.link_state(), LinkState::up);
   EXPECT_EQ(f.client.link_reason(), LinkReason::none);
@@ -134,9 +139,7 @@ TEST(Client, LinkStateNamesItsReasons) {
   EXPECT_EQ(f.client.link_reason(), LinkReason::retransmissions);
 
   // A clean answer clears it.
-  h = f.client.read_status(f.now);
-  f.answer();
-  f.step();
+  h = f.clean_status();
   EXPECT_EQ(f.client.link_state(), LinkState::up);
 
   // A corrupt answer before the good one, even at the first attempt: the line
@@ -150,9 +153,7 @@ TEST(Client, LinkStateNamesItsReasons) {
   EXPECT_EQ(f.client.link_state(), LinkState::degraded);
   EXPECT_EQ(f.client.link_reason(), LinkReason::bad_answers);
   EXPECT_STREQ(to_string(f.client.link_reason()), "invalid answers");
-  h = f.client.read_status(f.now);
-  f.answer();
-  f.step();
+  h = f.clean_status();
   EXPECT_EQ(f.client.link_state(), LinkState::up);
   EXPECT_EQ(f.client.link_reason(), LinkReason::none);
 
@@ -166,9 +167,7 @@ TEST(Client, LinkStateNamesItsReasons) {
   EXPECT_EQ(f.result(h)->outcome, Outcome::timeout);
   EXPECT_EQ(f.client.link_state(), LinkState::degraded);
   EXPECT_EQ(f.client.link_reason(), LinkReason::bad_answers);
-  h = f.client.read_status(f.now);
-  f.answer();
-  f.step();
+  h = f.clean_status();
   EXPECT_EQ(f.client.link_state(), LinkState::up);
 
   // 'Manipulator operating' is the controller being busy: resent as a new request
@@ -210,9 +209,7 @@ TEST(Client, LinkStateNamesItsReasons) {
   EXPECT_EQ(f.client.link_state(), LinkState::degraded);
   EXPECT_EQ(f.client.link_reason(), LinkReason::timeouts);
   f.wire.moves_retransmittable = true;
-  h = f.client.read_status(f.now);  // the probe-free way back up
-  f.answer();
-  f.step();
+  h = f.clean_status();  // the probe-free way back up
   EXPECT_EQ(f.client.link_state(), LinkState::up);
 
   // Nothing could be sent (socket error): retried after the back-off, then not_sent.
