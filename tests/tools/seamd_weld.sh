@@ -4,12 +4,9 @@
 # same weld with an impossible error bound must fail with exit status 1.
 set -euo pipefail
 BIN="$1"; SRC="$2"
-T=$(mktemp -d /tmp/seamd-weld.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*"; tail -30 "$T/seamd.log" || true; exit 1; }
+source "$(dirname "$0")/seamd_report_lib.sh"
 
-sed -e "s#scene: scenes/#scene: $SRC/config/scenes/#" -e "s#length_mm: 60#length_mm: 30#" -e "s#approach_mm: 25 #approach_mm: 10 #" \
-    -e "s#sink: auto #sink: plain#" "$SRC/config/sim.yaml" > "$T/weld.yaml"
+report_config "$SRC/config/sim.yaml" "$T/weld.yaml" -e "s#length_mm: 60#length_mm: 30#" -e "s#approach_mm: 25 #approach_mm: 10 #"
 rc=0
 "$BIN/seamd" --config "$T/weld.yaml" --report "$T/report.json" --record "$T/rec" --record-decimation 4 \
   > "$T/seamd.log" 2>&1 || rc=$?

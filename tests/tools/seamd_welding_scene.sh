@@ -6,12 +6,9 @@
 # the controller's (seamd.Weld covers the same threads under TSan).
 set -euo pipefail
 BIN="$1"; SRC="$2"
-T=$(mktemp -d /tmp/seamd-welding.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*"; tail -30 "$T/seamd.log" || true; exit 1; }
+source "$(dirname "$0")/seamd_report_lib.sh"
 
-sed -e "s#scene: scenes/#scene: $SRC/config/scenes/#" -e "s#length_mm: 60#length_mm: 40#" -e "s#sink: auto #sink: plain#" \
-    "$SRC/config/sim-welding.yaml" > "$T/welding.yaml"
+report_config "$SRC/config/sim-welding.yaml" "$T/welding.yaml" -e "s#length_mm: 60#length_mm: 40#"
 rc=0
 "$BIN/seamd" --config "$T/welding.yaml" --report "$T/welding.json" > "$T/seamd.log" 2>&1 || rc=$?
 [ -f "$T/welding.json" ] || fail "welding: no report (exit $rc)"
