@@ -12,7 +12,12 @@ T=$(mktemp -d)
 SIM=
 cleanup() { [ -n "$SIM" ] && kill "$SIM" 2>/dev/null; wait 2>/dev/null; rm -rf "$T"; }
 trap cleanup EXIT
-fail() { echo "FAIL: $*"; echo "--- up6-sim stdout"; cat "$T/sim.out"; echo "--- stderr"; cat "$T/sim.err"; exit 1; }
+# Stops up6-sim first: its summary on stderr counts the gateway's watchdog holds.
+fail() {
+  echo "FAIL: $*"
+  [ -n "$SIM" ] && { kill "$SIM"; wait "$SIM"; SIM=; }
+  echo "--- up6-sim stdout"; cat "$T/sim.out"; echo "--- stderr"; cat "$T/sim.err"; exit 1
+}
 pass() { echo "PASS $*"; }
 
 start_sim() {  # up6-sim flags...
@@ -21,11 +26,11 @@ start_sim() {  # up6-sim flags...
   for _ in $(seq 200); do [ -s "$T/sim.out" ] && break; sleep 0.05; done
   [ "$(cat "$T/sim.out")" = "can $IFACE" ] || fail "listen line: want 'can $IFACE'"
 }
-stop_sim() {  # expected moves executed
+stop_sim() {  # expected moves executed, expected watchdog holds
   kill "$SIM"; wait "$SIM"; local rc=$?; SIM=
   [ $rc -eq 0 ] || fail "up6-sim exited $rc on SIGTERM"
-  grep -q "^up6-sim: $1 moves executed" "$T/sim.err" || fail "want $1 moves executed"
-  pass "up6-sim stopped cleanly, $1 moves executed"
+  grep -q "^up6-sim: $1 moves executed, .*, $2 watchdog holds$" "$T/sim.err" || fail "want $1 moves executed, $2 watchdog holds"
+  pass "up6-sim stopped cleanly, $1 moves executed, $2 watchdog holds"
 }
 # 1 s per attempt (link timeout 3 s): the guest freezes for up to ~1 s on a loaded
 # host, and a session whose link went down meanwhile holds the robot on recovery
@@ -52,9 +57,12 @@ wait_x() {
 }
 add() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.3f", a+b}'; }
 
-# 1. Every command, one seamctl session each. The watchdog is longer than the gap
-#    between sessions here; part 2 checks the default one.
-start_sim --can-watchdog-ms 5000
+# 1. Every command, one seamctl session each. The gateway watchdog (10 min) is far
+#    longer than any gap between sessions, also on a host that stalls the guest for
+#    seconds (CI saw a hold off, then a jog refused 'command hold'); part 2 checks the
+#    default one.
+LONG_WATCHDOG=(--can-watchdog-ms 600000)
+start_sim "${LONG_WATCHDOG[@]}"
 run 0 '^can link to '"$IFACE"'$' ping -n 1 "${CAN[@]}"
 run 0 'answer 3: ' ping -n 3 "${CAN[@]}"
 run 0 'servo=1 hold=0 alarm=0' status "${CAN[@]}"
@@ -72,7 +80,7 @@ run 1 'command hold \(0x2050\)' jog "${CAN[@]}" --dx 0.2 --speed 20
 run 0 'hold: ok' hold off "${CAN[@]}"
 run 0 'move accepted' jog "${CAN[@]}" --dx -0.4 --speed 20
 wait_x "$X0" "${CAN[@]}"
-stop_sim 3
+stop_sim 3 0
 
 # 2. The default gateway watchdog (250 ms): a host that goes quiet leaves the robot
 #    held, and the next session's jog is refused until the hold is released.
@@ -81,7 +89,7 @@ run 0 'servo=1 hold=0 alarm=0' status "${CAN[@]}"
 sleep 1
 run 0 'servo=1 hold=1 alarm=0' status "${CAN[@]}"
 run 1 'command hold \(0x2050\)' jog "${CAN[@]}" --dx 0.2 --speed 20
-stop_sim 0
+stop_sim 0 1
 
 # 3. 10 % of the frames the gateway receives dropped, 5 % with a flipped bit (its own
 #    answers too): every command still succeeds through retries, each jog executes once.
@@ -89,12 +97,12 @@ cat >"$T/robot.yaml" <<YAML
 robot: {transport: can, can: {interface: $IFACE}, timeout_s: 0.1, retries: 10, link_timeout_s: 10}
 YAML
 LOSSY=(--config "$T/robot.yaml")
-start_sim --can-watchdog-ms 5000 --seed 6 --drop 0.1 --corrupt 0.05
+start_sim "${LONG_WATCHDOG[@]}" --seed 6 --drop 0.1 --corrupt 0.05
 run 0 'answer 10: ' ping -n 10 "${LOSSY[@]}"
 x_now "${LOSSY[@]}"; X0=$X
 for i in 1 2 3 4 5; do run 0 'move accepted' jog "${LOSSY[@]}" --dx 0.1 --speed 50; done
 wait_x "$(add "$X0" 0.5)" "${LOSSY[@]}"
-stop_sim 5
+stop_sim 5 0
 awk '{for (i = 1; i < NF; i++) if ($(i+1) ~ /^(dropped|corrupted),?$/ && $i == 0) bad = 1} END {exit bad}' \
   "$T/sim.err" || fail "faults not injected"
 pass "faults injected: $(cat "$T/sim.err")"

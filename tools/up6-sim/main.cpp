@@ -95,10 +95,14 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     s.run(g_stop);
     const auto st = s.stats();
-    std::fprintf(stderr, "up6-sim: %zu moves executed, %llu requests, %llu dropped, %llu corrupted, %llu duplicates suppressed\n",
+    std::fprintf(stderr, "up6-sim: %zu moves executed, %llu requests, %llu dropped, %llu corrupted, %llu duplicates suppressed",
                  s.executed().size(), static_cast<unsigned long long>(st.requests),
                  static_cast<unsigned long long>(st.dropped), static_cast<unsigned long long>(st.corrupted),
                  static_cast<unsigned long long>(st.duplicates_suppressed));
+    // The gateway's own holds explain a later 'command hold' refusal.
+    if (!can_iface.empty())
+      std::fprintf(stderr, ", %llu watchdog holds", static_cast<unsigned long long>(st.watchdog_holds));
+    std::fprintf(stderr, "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "up6-sim: %s\n", e.what());
     return 1;
