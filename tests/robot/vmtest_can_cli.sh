@@ -32,10 +32,14 @@ stop_sim() {  # expected moves executed, expected watchdog holds
   grep -q "^up6-sim: $1 moves executed, .*, $2 watchdog holds$" "$T/sim.err" || fail "want $1 moves executed, $2 watchdog holds"
   pass "up6-sim stopped cleanly, $1 moves executed, $2 watchdog holds"
 }
-# 1 s per attempt (link timeout 3 s): the guest freezes for up to ~1 s on a loaded
-# host, and a session whose link went down meanwhile holds the robot on recovery
-# (docs/protocol.md), which would refuse the next jog.
-CAN=(--transport can --interface "$IFACE" --timeout 1)
+# A loaded host stalls the guest for seconds (CI: >= 5 s once). 1 s per attempt,
+# 10 retries and a 30 s link timeout ride that out: a session whose link went down
+# meanwhile would hold the robot on recovery (docs/protocol.md) and refuse the next
+# jog. Retries and link timeout come from --config, the rest from the flags.
+cat >"$T/patient.yaml" <<YAML
+robot: {transport: can, timeout_s: 0.2, retries: 10, link_timeout_s: 30}
+YAML
+CAN=(--config "$T/patient.yaml" --transport can --interface "$IFACE" --timeout 1)
 run() {  # expected-exit-code pattern args...
   local want=$1 pat=$2; shift 2
   local rc
