@@ -37,12 +37,14 @@ int main(int argc, char** argv) {
   try {
     sim::SimOptions so;
     so.model.reject_while_running = false;
-    so.gateway_watchdog = std::chrono::milliseconds(300);
+    // Watchdog and link timeout well above the ~1 s a loaded host stalls the guest:
+    // only the interface going down may hold the robot or drop the link here.
+    so.gateway_watchdog = std::chrono::milliseconds(1000);
     sim::Simulator sim(so);
     sim.attach_can(open_socketcan(iface, so.can_ids.host_base));
     ClientOptions o;
     o.timeout = std::chrono::milliseconds(100);
-    o.link_timeout = std::chrono::milliseconds(500);
+    o.link_timeout = std::chrono::milliseconds(2000);
     o.probe_interval = std::chrono::milliseconds(50);
     RobotClient client(make_can_channel(open_socketcan(iface, so.can_ids.gateway_base), {}), o);
     sim.start();

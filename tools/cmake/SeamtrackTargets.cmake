@@ -11,6 +11,13 @@ endif()
 if(SEAMTRACK_UNITY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(seamtrack_options INTERFACE -Wno-subobject-linkage)
 endif()
+# Every function and object in its own section, and the unreferenced ones dropped
+# at link time: a tool pulling one member of a library (seamctl: the status-socket
+# client) does not drag in the rest of that member's unity batch, nor the shared
+# libraries only the rest uses (lld with --as-needed keeps a DT_NEEDED only for
+# references from live sections: seamctl loads no OpenCV).
+target_compile_options(seamtrack_options INTERFACE -ffunction-sections -fdata-sections)
+target_link_options(seamtrack_options INTERFACE LINKER:--gc-sections)
 if(SEAMTRACK_SANITIZE)
   target_compile_options(seamtrack_options INTERFACE
     -fsanitize=${SEAMTRACK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -32,6 +32,7 @@
 
 #include "seamtrack/runtime/status_server.hpp"
 #include "sim_frames.hpp"
+#include "stall_meter.hpp"
 #include "vivid.hpp"
 
 extern char** environ;
@@ -358,6 +359,7 @@ TEST_F(Seamd, TracksWithMovesAcknowledgedByUp6SimOverCan) {
 // within capture.timeout_ms, and tracking resumes once frames come back.
 TEST_F(Seamd, StalledCameraHoldsWithinTheTimeoutAndRecovers) {
   ASSERT_TRUE(cell->ensure_tracking()) << cell->status().dump();
+  const vmtest::StallMeter stall;
   const auto t0 = Clock::now();
   vmtest::set_control(vmtest::kCaptureNode, "Percentage of Dropped Buffers", 100);
   const bool held = wait_for([] { return cell->state_is("hold"); }, 10, 5);
@@ -368,11 +370,11 @@ TEST_F(Seamd, StalledCameraHoldsWithinTheTimeoutAndRecovers) {
   EXPECT_EQ(s.value("camera", ""), "stalled") << s.dump();
   // Not much before the timeout (it runs from the last frame, which a starved guest
   // may have delivered a while before t0) and within it plus the servo's poll
-  // (timeout / 4) and generous TCG scheduling slack.
+  // (timeout / 4), generous TCG scheduling slack and any stall of the whole guest.
   EXPECT_GE(ms, kTimeoutMs - 500.0);
-  EXPECT_LE(ms, kTimeoutMs + kTimeoutMs / 4.0 + 1000.0);
-  std::printf("FIGURE seamd camera-stalled hold %.1f ms after vivid stopped delivering (capture.timeout_ms %d)\n",
-              ms, kTimeoutMs);
+  EXPECT_LE(ms, kTimeoutMs + kTimeoutMs / 4.0 + 1000.0 + stall.worst_ms());
+  std::printf("FIGURE seamd camera-stalled hold %.1f ms after vivid stopped delivering (capture.timeout_ms %d; "
+              "guest stood still for up to %.1f ms)\n", ms, kTimeoutMs, stall.worst_ms());
   const std::uint64_t moves = cell->moves_ok();
   std::this_thread::sleep_for(milliseconds(500));
   EXPECT_EQ(cell->moves_ok(), moves) << "no move while held";

@@ -20,6 +20,7 @@
 #include "seamtrack/runtime/realtime.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 #include "sim_frames.hpp"
+#include "stall_meter.hpp"
 #include "vivid.hpp"
 
 using namespace seamtrack;
@@ -136,6 +137,7 @@ TEST(Stream, GreyWithMonotonicTimestampsAndCountingSequence) {
   std::uint32_t prev_seq = 0;
   std::int64_t prev_ts = 0;
   std::uint64_t gaps = 0;
+  const vmtest::StallMeter stall;
   for (int i = 0; i < 40; ++i) {
     FrameView v;
     ASSERT_EQ(s.next(v, milliseconds(3000)), CaptureStatus::ok) << i;
@@ -143,7 +145,7 @@ TEST(Stream, GreyWithMonotonicTimestampsAndCountingSequence) {
     EXPECT_EQ(v.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK, std::uint32_t(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC));
     EXPECT_EQ(v.flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK, std::uint32_t(V4L2_BUF_FLAG_TSTAMP_SRC_SOE));
     EXPECT_LE(v.timestamp_ns, now) << "a CLOCK_MONOTONIC timestamp is in the past";
-    EXPECT_LT(now - v.timestamp_ns, 2'000'000'000) << "and recent";
+    EXPECT_LT(double(now - v.timestamp_ns) / 1e6, 2000.0 + stall.worst_ms()) << "and recent";
     EXPECT_EQ(v.stride, kW);
     EXPECT_EQ(v.bytesused, std::uint32_t(kW * kH));
     if (i == 0) {
@@ -353,11 +355,12 @@ TEST(Faults, HeldBuffersStallIntoATimeoutOnTime) {
     held.push_back(v.index);
   }
   FrameView v;
+  const vmtest::StallMeter stall;
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(s.next(v, milliseconds(200)), CaptureStatus::timeout);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(ms, 199.0);
-  EXPECT_LT(ms, 200.0 + 800.0) << "reported within the timeout (generous TCG slack)";
+  EXPECT_LT(ms, 200.0 + 800.0 + stall.worst_ms()) << "reported within the timeout (generous TCG slack)";
   EXPECT_EQ(s.stats().timeouts, 1u);
   for (auto i : held) EXPECT_TRUE(s.requeue(i));
   EXPECT_EQ(s.next(v, milliseconds(3000)), CaptureStatus::ok) << "and streams again once buffers return";
@@ -386,6 +389,7 @@ TEST(Faults, DisconnectEndsInDeviceLostThenRecovers) {
   capture_n(s, 3);
   vmtest::set_control(vmtest::kCaptureNode, "Disconnect", 1);
   FrameView v;
+  const vmtest::StallMeter stall;
   const auto t0 = std::chrono::steady_clock::now();
   CaptureStatus st = CaptureStatus::ok;
   for (int i = 0; i < 10 && st == CaptureStatus::ok; ++i) {  // frames already done may come first
@@ -394,7 +398,7 @@ TEST(Faults, DisconnectEndsInDeviceLostThenRecovers) {
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(st, CaptureStatus::device_lost) << capture::to_string(st);
-  EXPECT_LT(ms, 200.0 + 800.0);
+  EXPECT_LT(ms, 200.0 + 800.0 + stall.worst_ms());
   // vivid reconnects once every handle is closed, as a replugged USB camera would reappear.
   bool back = false;
   for (int attempt = 0; attempt < 20 && !back; ++attempt) {
