@@ -75,6 +75,21 @@ void Daemon::start() {
   drain_.start();
 
   source_->start();
+  // The servo steps once per frame: its period is the rate the device settled on.
+  const double device_fps = source_->format().fps, asked_fps = config_.capture.fps;
+  step_->set_live(FrameStep::live_settings(config_, device_fps));
+  status_live_ = step_->live();
+  if (device_fps > 0 && asked_fps > 0 && std::abs(device_fps - asked_fps) > 1e-3 * asked_fps)
+    logger->warn("capture: the device runs at {:.3f} fps, not capture.fps {}; the servo's period follows the "
+                 "device: {:.3f} ms",
+                 device_fps, asked_fps, 1e3 * status_live_.servo.period_s);
+  else if (device_fps <= 0 && asked_fps <= 0)
+    logger->warn("capture: neither the device nor capture.fps gives a frame rate; the servo assumes {:.3f} ms "
+                 "per frame",
+                 1e3 * status_live_.servo.period_s);
+  else
+    logger->info("capture: {:.3f} fps; servo period {:.3f} ms", device_fps > 0 ? device_fps : asked_fps,
+                 1e3 * status_live_.servo.period_s);
   start_ns_ = mono_ns();
   running_ = true;
   state_.set(TrackerState::idle, StateReason::started, start_ns_);

@@ -100,7 +100,7 @@ nlohmann::json Daemon::stats_json() const {
                    {"frame_to_command", hist_json(frame_to_command_hist_)},
                    {"servo_period", hist_json(servo_period_hist_)},
                    {"robot_round_trip", hist_json(robot_rtt_hist_)}}},
-      {"servo_jitter", jitter_json(servo_period_hist_, config_.capture.fps)},
+      {"servo_jitter", jitter_json(servo_period_hist_, 1.0 / status_live_.servo.period_s)},
       {"link", {{"state", robot::to_string(p.link.load(std::memory_order_relaxed))},
                 {"reason", robot::to_string(p.link_reason.load(std::memory_order_relaxed))},
                 {"sent", get(p.sent)}, {"retransmissions", get(p.retransmissions)}, {"timeouts", get(p.timeouts)},

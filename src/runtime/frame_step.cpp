@@ -28,10 +28,15 @@ bool parse_frame_decision(std::string_view s, FrameDecision& out) noexcept {
   return false;
 }
 
-LiveSettings FrameStep::live_settings(const config::Config& config) {
+double FrameStep::frame_period_s(double config_fps, double device_fps) noexcept {
+  if (device_fps > 0) return 1.0 / device_fps;
+  return 1.0 / (config_fps > 0 ? config_fps : 25.0);
+}
+
+LiveSettings FrameStep::live_settings(const config::Config& config, double device_fps) {
   LiveSettings live;
   live.servo = config.control.servo;
-  live.servo.period_s = 1.0 / (config.capture.fps > 0 ? config.capture.fps : 25.0);
+  live.servo.period_s = frame_period_s(config.capture.fps, device_fps);
   live.limits = config.control.limits;
   live.hold_after_missing = config.control.hold_after_missing;
   return live;

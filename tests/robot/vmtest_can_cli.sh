@@ -87,13 +87,21 @@ wait_x "$X0" "${CAN[@]}"
 stop_sim 3 0
 
 # 2. The default gateway watchdog (250 ms): a host that goes quiet leaves the robot
-#    held, and the next session's jog is refused until the hold is released.
+#    held, and the next session's jog is refused unless it releases the hold itself.
 start_sim
 run 0 'servo=1 hold=0 alarm=0' status "${CAN[@]}"
 sleep 1
 run 0 'servo=1 hold=1 alarm=0' status "${CAN[@]}"
 run 1 'command hold \(0x2050\)' jog "${CAN[@]}" --dx 0.2 --speed 20
-stop_sim 0 1
+# Release and move in one session: the watchdog has no gap to hold the arm in.
+x_now "${CAN[@]}"; X0=$X
+run 0 'move accepted' jog "${CAN[@]}" --release-hold --dx 0.2 --speed 20
+grep -q '^hold released$' <<<"$OUT" || fail "jog --release-hold: no 'hold released' in: $OUT"
+wait_x "$(add "$X0" 0.2)" "${CAN[@]}"
+# Quiet again: the watchdog holds the arm a second time.
+sleep 1
+run 0 'servo=1 hold=1 alarm=0' status "${CAN[@]}"
+stop_sim 1 2
 
 # 3. 10 % of the frames the gateway receives dropped, 5 % with a flipped bit (its own
 #    answers too): every command still succeeds through retries, each jog executes once.

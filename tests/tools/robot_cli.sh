@@ -44,8 +44,14 @@ run 0 'move accepted' jog "${UDP[@]}" --dx -0.6 --speed 20
 sleep 0.2
 # Three 0.2-mm jogs and one of -0.6 mm: back at X = 0.
 run 0 '^X -?0\.00[0-2] ' position "${TCP[@]}"
+# Held again: jog --release-hold releases and moves in one call.
+run 0 'hold: ok' hold on "${UDP[@]}"
+run 0 '^hold released$' jog "${TCP[@]}" --release-hold --dx 0.2 --speed 20
+run 0 'servo=1 hold=0 alarm=0' status "${SER[@]}"
+sleep 0.2
+run 0 '^X 0\.(199|20[01]) ' position "${UDP[@]}"
 kill "$SIM"; wait "$SIM"; SIM=
-grep -q '^up6-sim: 4 moves executed' "$T/sim.err" || fail "moves executed"
+grep -q '^up6-sim: 5 moves executed' "$T/sim.err" || fail "moves executed"
 
 # Loopback only unless told otherwise; nothing to serve is an error.
 if "$BIN/up6-sim" --udp 10.1.2.3:10040 >"$T/o" 2>"$T/e"; then fail "non-loopback accepted"; fi

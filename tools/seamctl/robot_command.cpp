@@ -24,6 +24,7 @@ struct RobotArgs {
   double timeout_s = 0, speed = 10;
   double d[6] = {0, 0, 0, 0, 0, 0};  // mm, deg
   bool on = true;
+  bool release_hold = false;  // jog: HOLD off first, in the same session
 };
 
 config::RobotConfig make_config(const RobotArgs& a) {
@@ -124,6 +125,13 @@ int act(const std::string& action, const RobotArgs& a) {
     for (int i = 0; i < 3; ++i) m.d[3 + i] = a.d[3 + i] / robot::units::kRadToDeg;
     m.speed_mm_s = a.speed;
     m.frame = a.frame == "base" ? robot::Frame::base : a.frame == "tool" ? robot::Frame::tool : robot::Frame::robot;
+    if (a.release_hold) {
+      // One session: a CAN gateway's watchdog cannot re-hold the arm between the
+      // release and the move, as it may between two seamctl calls.
+      const robot::Result h = run(client, client.hold(false, now()), limit);
+      if (!h.ok()) return print_failure(h), 1;
+      std::printf("hold released\n");
+    }
     const robot::Result r = run(client, client.submit_move(m, now()), limit);
     if (!r.ok()) return print_failure(r), 1;
     std::printf("move accepted (%d attempt%s)\n", r.attempts, r.attempts == 1 ? "" : "s");
@@ -177,6 +185,7 @@ std::function<int()> add_robot_command(CLI::App& app) {
       for (int i = 0; i < 6; ++i) s->add_option(axes[i], args->d[i], i < 3 ? "mm" : "deg");
       s->add_option("--speed", args->speed, "mm/s")->check(CLI::PositiveNumber);
       s->add_option("--frame", args->frame, "base | robot | tool")->check(CLI::IsMember({"base", "robot", "tool"}));
+      s->add_flag("--release-hold", args->release_hold, "send HOLD off first, in the same session as the move");
     }
     if (name == "hold" || name == "servo")
       s->add_option("state", args->on, "on | off")

@@ -77,7 +77,11 @@ class FrameStep {
 public:
   // The config's sensor model, control section and frame period (capture.fps).
   explicit FrameStep(const config::Config& config);
-  static LiveSettings live_settings(const config::Config& config);
+  // device_fps: the rate the started source reports (0: unknown). The servo's
+  // period is one frame: the device's rate, else capture.fps, else 25 Hz; the
+  // along-seam feed per frame and the gate's speed limit scale with it.
+  static LiveSettings live_settings(const config::Config& config, double device_fps = 0);
+  static double frame_period_s(double config_fps, double device_fps) noexcept;
 
   void set_live(const LiveSettings& live) noexcept;
   const LiveSettings& live() const noexcept { return live_; }

@@ -321,6 +321,18 @@ TEST_F(Seamd, StartsWithEnforcedRealtimeAndReportsItsRealPriorities) {
     }
 }
 
+// capture.fps 0 here: the device picks the rate (vivid's 640x480p59 timing), and
+// the servo's period, hence the feed per frame, is that rate's, not a guess.
+TEST_F(Seamd, ServoPeriodIsTheDevicesFramePeriod) {
+  const double fps = vmtest::frame_rate(vmtest::kCaptureNode);
+  ASSERT_GT(fps, 0) << "vivid reports no frame rate";
+  const json s = cell->stats();
+  const double nominal_us = s["servo_jitter"].value("nominal_period_us", 0.0);
+  EXPECT_NEAR(nominal_us, 1e6 / fps, 0.5) << s["servo_jitter"].dump();
+  std::printf("FIGURE seamd servo period %.1f us for the device's %.3f fps (capture.fps 0); measured %.2f Hz\n",
+              nominal_us, fps, s.value("frame_rate_hz", 0.0));
+}
+
 TEST_F(Seamd, TeachesTheSeamFromLoopedBackFrames) {
   ASSERT_TRUE(wait_for([] { return cell->features_found() >= 10; }, 30)) << cell->stats().dump();
   int rc = -1;

@@ -67,6 +67,15 @@ int get_control(const char* node, std::uint32_t id) {
   return c.value;
 }
 
+double frame_rate(const char* node) {
+  Fd f(node);
+  v4l2_streamparm p{};
+  p.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  check(::ioctl(f.fd, VIDIOC_G_PARM, &p), "G_PARM");
+  const v4l2_fract t = p.parm.capture.timeperframe;
+  return t.numerator > 0 && t.denominator > 0 ? double(t.denominator) / double(t.numerator) : 0.0;
+}
+
 int prepare_capture_loopback() {
   Fd f(kCaptureNode);
   // The HDMI input ("HDMI 0"): vivid loops output to capture only HDMI to HDMI.

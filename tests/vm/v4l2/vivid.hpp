@@ -19,6 +19,8 @@ inline constexpr const char* kOutputNode = "/dev/video1";
 std::uint32_t find_control(int fd, const std::string& name);
 void set_control(const char* node, const std::string& name, int value);
 int get_control(const char* node, std::uint32_t id);
+// The capture rate the node reports (VIDIOC_G_PARM), frames per second; 0 if none.
+double frame_rate(const char* node);
 
 // Selects HDMI on the capture node and its first DV timing (640x480p59), turns
 // loop_video on and the OSD off. Returns the capture input index to configure.
