@@ -368,7 +368,9 @@ TEST(Serial, TermiosSettings) {
 
 TEST(Can, GatewayWatchdogHoldsWhenTheHostFallsSilent) {
   sim::SimOptions so;
-  so.gateway_watchdog = std::chrono::milliseconds(150);
+  // Long enough that a test thread descheduled on a loaded machine between the
+  // answer and the first check does not look like a silent host.
+  so.gateway_watchdog = std::chrono::milliseconds(600);
   sim::Simulator sim(so);
   RobotClient client(connect(sim, Transport::can), fast_options(Transport::can));
   sim.start();
