@@ -11,6 +11,7 @@
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/config/control_config.hpp"
 #include "seamtrack/runtime/daemon.hpp"
+#include "seamtrack/runtime/live_keys.hpp"
 
 namespace seamtrack::runtime {
 namespace {
@@ -38,25 +39,6 @@ nlohmann::json thread_json(const ThreadReport& r) {
   return {{"name", r.name},         {"policy", to_string(r.policy)}, {"priority", r.priority},
           {"requested_policy", to_string(r.requested_policy)}, {"requested_priority", r.requested_priority},
           {"cpu", r.cpu},           {"degraded", r.degraded},        {"note", r.note}};
-}
-
-nlohmann::json mat_json(const geometry::Mat3& m) {
-  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
-}
-
-// Live keys: "control.<key>" and "control.limits.<key>". Parsed with the config
-// file's own parser, so the checks and messages are the same as on load.
-bool is_live_key(const std::string& key) {
-  static const char* keys[] = {"control.speed_mm_s", "control.kp", "control.ki", "control.kd",
-                               "control.integral_limit_mm", "control.hold_after_missing",
-                               "control.capture_mm", "control.path_gate_mm", "control.path_reacquire_mm",
-                               "control.limits.max_step_mm", "control.limits.max_step_deg",
-                               "control.limits.max_step_correction_mm",
-                               "control.limits.max_speed_mm_s", "control.limits.max_correction_mm",
-                               "control.limits.max_correction_deg", "control.limits.action"};
-  for (const char* k : keys)
-    if (key == k) return true;
-  return false;
 }
 
 }  // namespace
@@ -114,24 +96,7 @@ nlohmann::json Daemon::stats_json() const {
 }
 
 nlohmann::json Daemon::get_key(const std::string& key) const {
-  const control::ServoSettings& s = status_live_.servo;
-  const control::SafetyLimits& l = status_live_.limits;
-  if (key == "control.speed_mm_s") return s.speed_mm_s;
-  if (key == "control.kp") return mat_json(s.gains.kp);
-  if (key == "control.ki") return mat_json(s.gains.ki);
-  if (key == "control.kd") return mat_json(s.gains.kd);
-  if (key == "control.integral_limit_mm") return s.gains.integral_limit_mm;
-  if (key == "control.hold_after_missing") return status_live_.hold_after_missing;
-  if (key == "control.capture_mm") return s.capture_mm;
-  if (key == "control.path_gate_mm") return s.path_gate_mm;
-  if (key == "control.path_reacquire_mm") return s.path_reacquire_mm;
-  if (key == "control.limits.max_step_mm") return l.max_step_mm;
-  if (key == "control.limits.max_step_deg") return l.max_step_deg;
-  if (key == "control.limits.max_step_correction_mm") return l.max_step_correction_mm;
-  if (key == "control.limits.max_speed_mm_s") return l.max_speed_mm_s;
-  if (key == "control.limits.max_correction_mm") return l.max_correction_mm;
-  if (key == "control.limits.max_correction_deg") return l.max_correction_deg;
-  if (key == "control.limits.action") return l.action == control::LimitAction::clip ? "clip" : "hold";
+  if (is_live_key(key)) return live_value(status_live_, key);
   if (key == "rt.enforce") return config_.rt.enforce;
   if (key == "capture.source") return std::string(config::to_string(config_.capture.source));
   if (key == "robot.transport") return config::to_string(config_.robot.transport);
@@ -149,38 +114,7 @@ nlohmann::json Daemon::set_key(const std::string& key, const std::string& value)
     }
     throw Error("'" + key + "' is restart-only: change it in the config file and restart seamd");
   }
-  // Build a one-key document and parse it with the config file's parser.
-  const std::string sub = key.substr(std::string("control.").size());
-  std::string yaml;
-  if (sub.rfind("limits.", 0) == 0) yaml = "limits: {" + sub.substr(7) + ": " + value + "}\n";
-  else yaml = sub + ": " + value + "\n";
-  config::ControlConfig parsed = config::parse_control(config::Node::parse_text(yaml, "seamctl set " + key));
-  LiveSettings next = status_live_;
-  if (key == "control.speed_mm_s") next.servo.speed_mm_s = parsed.servo.speed_mm_s;
-  else if (key == "control.kp") next.servo.gains.kp = parsed.servo.gains.kp;
-  else if (key == "control.ki") next.servo.gains.ki = parsed.servo.gains.ki;
-  else if (key == "control.kd") next.servo.gains.kd = parsed.servo.gains.kd;
-  else if (key == "control.integral_limit_mm") next.servo.gains.integral_limit_mm = parsed.servo.gains.integral_limit_mm;
-  else if (key == "control.hold_after_missing") next.hold_after_missing = parsed.hold_after_missing;
-  else if (key == "control.capture_mm") next.servo.capture_mm = parsed.servo.capture_mm;
-  else if (key == "control.path_gate_mm") next.servo.path_gate_mm = parsed.servo.path_gate_mm;
-  else if (key == "control.path_reacquire_mm") next.servo.path_reacquire_mm = parsed.servo.path_reacquire_mm;
-  else {
-    // A limits key: the parsed limits hold that key with the others at defaults;
-    // copy just the one that was set.
-    const control::SafetyLimits& p = parsed.limits;
-    control::SafetyLimits& l = next.limits;
-    if (key == "control.limits.max_step_mm") l.max_step_mm = p.max_step_mm;
-    else if (key == "control.limits.max_step_deg") l.max_step_deg = p.max_step_deg;
-    else if (key == "control.limits.max_step_correction_mm") {
-      l.max_step_correction_mm = p.max_step_correction_mm;
-      next.servo.max_correction_step_mm = p.max_step_correction_mm;  // the servo clamps its own output to it
-    }
-    else if (key == "control.limits.max_speed_mm_s") l.max_speed_mm_s = p.max_speed_mm_s;
-    else if (key == "control.limits.max_correction_mm") l.max_correction_mm = p.max_correction_mm;
-    else if (key == "control.limits.max_correction_deg") l.max_correction_deg = p.max_correction_deg;
-    else if (key == "control.limits.action") l.action = p.action;
-  }
+  const LiveSettings next = with_live_value(status_live_, key, value, "seamctl set " + key);
   // The servo thread takes its copy at a frame boundary; this one answers `get`.
   live_box_.write(next);
   status_live_ = next;

@@ -49,6 +49,7 @@ FrameStep::FrameStep(const config::Config& config)
       teach_{config.control.teach_frames, config.control.teach_max_spread_px} {}
 
 void FrameStep::set_live(const LiveSettings& live) noexcept {
+  ++events_.live;
   live_ = live;
   servo_.set_settings(live_.servo);
   gate_.set_limits(live_.limits);
@@ -133,6 +134,7 @@ void FrameStep::record(const FrameInput& in, const FrameOutcome& o, FrameRecord&
   rec.point_e = in.point_e;
   rec.decision = o.decision;
   rec.events = events_;
+  rec.live = live_;
   rec.stepped = o.stepped;
   rec.step_status = o.stepped ? std::uint8_t(o.step.status) : 0;
   rec.verdict = o.stepped ? std::uint8_t(o.verdict) : 0;

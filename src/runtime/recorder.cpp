@@ -9,6 +9,7 @@
 
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/geometry/pose.hpp"
+#include "seamtrack/runtime/live_keys.hpp"
 
 namespace seamtrack::runtime {
 
@@ -79,7 +80,7 @@ json Recorder::to_json(const FrameRecord& r) {
             {"feature", r.feature}};
   if (r.feature) j["pixel"] = vec(r.pixel), j["point_e"] = vec(r.point_e);
   j["decision"] = to_string(r.decision);
-  j["events"] = {{"teach", r.events.teach}, {"track", r.events.track}, {"reset", r.events.reset}};
+  j["events"] = {{"teach", r.events.teach}, {"track", r.events.track}, {"reset", r.events.reset}, {"live", r.events.live}};
   if (r.stepped)
     j["step"] = {{"status", r.step_status}, {"verdict", r.verdict}, {"error_px", vec(r.error_px)},
                  {"error_mm", vec(r.error_mm)}};
@@ -112,7 +113,8 @@ FrameRecord Recorder::from_json(const json& j) {
   if (j.contains("decision") && !parse_frame_decision(j["decision"].get<std::string>(), r.decision))
     throw Error("decision: '" + j["decision"].get<std::string>() + "': not a frame decision");
   if (const auto e = j.find("events"); e != j.end())
-    r.events = {e->at("teach").get<std::uint32_t>(), e->at("track").get<std::uint32_t>(), e->at("reset").get<std::uint32_t>()};
+    r.events = {e->at("teach").get<std::uint32_t>(), e->at("track").get<std::uint32_t>(),
+                e->at("reset").get<std::uint32_t>(), e->value("live", std::uint32_t(0))};
   if (const auto st = j.find("step"); st != j.end()) {
     r.stepped = true;
     r.step_status = st->at("status").get<std::uint8_t>();
@@ -132,7 +134,12 @@ FrameRecord Recorder::from_json(const json& j) {
 }
 
 void Recorder::add(const FrameRecord& r) {
-  jsonl_ << to_json(r).dump() << '\n';
+  json j = to_json(r);
+  // The live settings on the first record and wherever they were swapped: a
+  // replay applies the operator's changes (seamctl set, reload) where they took effect.
+  if (records_ == 0 || r.events.live != last_live_) j["live"] = live_values(r.live);
+  last_live_ = r.events.live;
+  jsonl_ << j.dump() << '\n';
   ++records_;
 }
 

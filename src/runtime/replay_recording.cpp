@@ -9,6 +9,7 @@
 
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/runtime/frame_step.hpp"
+#include "seamtrack/runtime/live_keys.hpp"
 #include "seamtrack/runtime/recorder.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 
@@ -32,6 +33,12 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
   if (!out_jsonl.empty()) out.open(out_jsonl, std::ios::trunc);
 
   StepEvents applied;  // the recorded operator events replayed so far
+  // The live settings as last recorded: the first set is the daemon's start-up
+  // one (the replay keeps CONFIG's), later ones carry the operator's changes,
+  // which are applied key by key on top of CONFIG's settings.
+  json recorded_live = nullptr;
+  LiveSettings live = step.live();
+  std::uint64_t live_changes = 0;
   std::uint64_t records = 0, reprocessed = 0, stepped = 0, commands = 0, compared = 0, decided = 0, differ = 0;
   std::uint64_t holds_recorded = 0, holds_replayed = 0;
   json first_difference = nullptr;
@@ -63,7 +70,25 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
         if (fin.feature && rec.feature) max_px = std::max(max_px, (fin.pixel - rec.pixel).norm());
       }
     }
-    // The operator's teach / start / resume where the daemon applied them.
+    // The operator's live changes, teach / start / resume where the daemon applied them.
+    if (const auto l = j.find("live"); l != j.end()) {
+      if (!l->is_object()) throw Error(records_path.string() + ":" + std::to_string(lineno) + ": live: not an object");
+      if (!recorded_live.is_null()) {
+        bool changed = false;
+        for (const auto& [key, value] : l->items()) {
+          if (recorded_live.contains(key) && recorded_live[key] == value) continue;
+          try {
+            live = with_live_value(live, key, value.dump(), "live");
+          } catch (const std::exception& e) {
+            throw Error(records_path.string() + ":" + std::to_string(lineno) + ": live: " + key + ": " + e.what());
+          }
+          changed = true;
+          ++live_changes;
+        }
+        if (changed) step.set_live(live);
+      }
+      recorded_live = *l;
+    }
     if (rec.events.teach != applied.teach) step.begin_teach();
     if (rec.events.track != applied.track) step.begin_tracking(rec.events.reset != applied.reset);
     applied = rec.events;
@@ -107,6 +132,7 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
           {"first_difference", first_difference},
           {"holds", {{"recorded", holds_recorded}, {"replayed", holds_replayed}}},
           {"commands_compared", compared},
+          {"live_changes_applied", live_changes},
           {"max_pixel_diff_px", max_px},
           {"max_command_diff_mm", max_cmd},
           {"max_rotation_diff_deg", max_rot}};

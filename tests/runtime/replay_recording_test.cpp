@@ -3,7 +3,9 @@
 // decided: the same commands, and the same holds, the one after
 // control.hold_after_missing frames without a feature included.
 // The daemon runs on replayed stripe frames (a loop of 50, 15 of them black)
-// with up6-sim over UDP: taught, started, held by the black frames, resumed.
+// with up6-sim over UDP: taught, started, held by the black frames, resumed,
+// and retuned live (control.speed_mm_s), which the replay applies where the
+// daemon did.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -25,6 +27,7 @@ using nlohmann::json;
 namespace {
 
 constexpr int kHoldAfterMissing = 6;
+constexpr const char* kLiveSpeed = "6";  // mm/s, set live mid-weld (the config's is 3)
 
 struct TempDir {
   fs::path path;
@@ -139,6 +142,13 @@ TEST(ReplayRecording, ReproducesTheDaemonsCommandsAndHoldsFrameForFrame) {
       ASSERT_TRUE(rc.pump_until([](const auto& r) { return is(r, runtime::FrameDecision::hold_feature_lost); }))
           << cell.status().dump();
       cell.request("resume");
+      // The operator retunes while it tracks: the recording carries the change.
+      if (hold == 0) {
+        runtime::Peer op;
+        op.may_control = true;
+        const json r = cell.daemon().handle({{"cmd", "set"}, {"key", "control.speed_mm_s"}, {"value", kLiveSpeed}}, op);
+        ASSERT_EQ(r.value("applied", ""), "at the next frame") << r.dump();
+      }
     }
     int commands_after = 0;
     ASSERT_TRUE(rc.pump_until([&](const auto& r) { return is(r, runtime::FrameDecision::command) && ++commands_after >= 20; }));
@@ -172,6 +182,15 @@ TEST(ReplayRecording, ReproducesTheDaemonsCommandsAndHoldsFrameForFrame) {
   }
   EXPECT_GT(commands, 20u);
   EXPECT_EQ(feature_holds, 2u);
+  // Live settings: the start-up set on the first record, then the new speed once.
+  std::vector<json> lives;
+  for (const json& r : recorded)
+    if (r.contains("live")) lives.push_back(r["live"]);
+  ASSERT_EQ(lives.size(), 2u);
+  ASSERT_TRUE(recorded.front().contains("live"));
+  EXPECT_EQ(lives[0]["control.speed_mm_s"], cfg.control.servo.speed_mm_s);
+  EXPECT_EQ(lives[1]["control.speed_mm_s"], 6.0);
+  EXPECT_EQ(lives[1]["control.kp"], lives[0]["control.kp"]);
 
   // The replay, vision included, on every recorded frame.
   const json s = runtime::replay_recording(cfg, rec_dir.string(), (tmp.path / "replay.jsonl").string());
@@ -184,6 +203,7 @@ TEST(ReplayRecording, ReproducesTheDaemonsCommandsAndHoldsFrameForFrame) {
   EXPECT_EQ(s["holds"]["replayed"], 2u);
   EXPECT_EQ(s["commands"], commands);
   EXPECT_EQ(s["commands_compared"], commands);
+  EXPECT_EQ(s["live_changes_applied"], 1u);
   EXPECT_LT(s["max_pixel_diff_px"].get<double>(), 1e-9);
   EXPECT_LT(s["max_command_diff_mm"].get<double>(), 1e-9);
   const std::vector<json> replayed = read_jsonl(tmp.path / "replay.jsonl");
@@ -204,6 +224,21 @@ TEST(ReplayRecording, ReproducesTheDaemonsCommandsAndHoldsFrameForFrame) {
   EXPECT_EQ(f["decisions_differ"], 0u) << f["first_difference"].dump();
   EXPECT_EQ(f["holds"]["replayed"], 2u);
   EXPECT_LT(f["max_command_diff_mm"].get<double>(), 1e-9);
+
+  // Without the recorded live change the commands after it part from the daemon's.
+  const fs::path no_live = tmp.path / "no-live";
+  fs::create_directory(no_live);
+  {
+    std::ofstream o(no_live / "records.jsonl");
+    for (json r : recorded) {
+      r.erase("live");
+      o << r.dump() << '\n';
+    }
+  }
+  const json n = runtime::replay_recording(cfg, no_live.string(), "");
+  EXPECT_EQ(n["live_changes_applied"], 0u);
+  EXPECT_GT(n["max_command_diff_mm"].get<double>(), 0.05) << n.dump();
+  std::printf("replayed without the live change: max command difference %.3g mm\n", n["max_command_diff_mm"].get<double>());
 
   // The comparison sees a difference: a later hold replays as commands (coasting).
   config::Config later = cfg;

@@ -12,7 +12,7 @@ cd "$(dirname "$0")/../.."
 
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 FUZZ_SECONDS=${FUZZ_SECONDS:-20}
-TARGETS=${FUZZ_TARGETS:-"hses_answer hostctrl_reply bsc_receiver can_frames config_yaml scene_yaml vision_frames status_requests"}
+TARGETS=${FUZZ_TARGETS:-"hses_answer hostctrl_reply bsc_receiver can_frames config_yaml scene_yaml vision_frames status_requests recording_records"}
 JOBS=${JOBS:-2}
 
 # Line tables only: enough for the sanitizers' reports, a fraction of -g's cost.

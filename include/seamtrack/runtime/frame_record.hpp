@@ -25,6 +25,7 @@ struct FrameRecord {
   // The frame's decision (FrameStep) and the operator events it had seen.
   FrameDecision decision = FrameDecision::none;
   StepEvents events;
+  LiveSettings live;  // in effect for this frame (written to a recording where events.live changes)
   // Control (tracking frames only).
   bool stepped = false;
   std::uint8_t step_status = 0;     // control::StepStatus

@@ -66,11 +66,12 @@ struct FrameOutcome {
   double speed_mm_s = 0;  // (decision command)
 };
 
-// How often the operator's teach / start-or-resume / start-with-reset reached
-// the step: recorded with every frame, so a replay applies them where the
-// daemon did (a resume keeps the servo's history, a start clears it).
+// How often the operator's teach / start-or-resume / start-with-reset and live
+// settings reached the step: recorded with every frame, so a replay applies them
+// where the daemon did (a resume keeps the servo's history, a start clears it).
 struct StepEvents {
   std::uint32_t teach = 0, track = 0, reset = 0;
+  std::uint32_t live = 0;  // live settings swapped in (start-up, seamctl set, reload)
 };
 
 class FrameStep {

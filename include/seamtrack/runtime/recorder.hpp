@@ -45,6 +45,7 @@ private:
   SpscQueue<int> free_, filled_;  // writer → servo, servo → writer
   std::atomic<std::uint64_t> offered_{0}, dropped_{0};
   std::uint64_t written_ = 0, records_ = 0;
+  std::uint32_t last_live_ = 0;  // events.live of the last record written
   std::ofstream jsonl_;
 };
 
