@@ -52,8 +52,7 @@ void Daemon::start() {
   pipeline_ = std::make_unique<vision::Pipeline>(config_.vision, config_.sensor);
   result_ = pipeline_->make_result();
 
-  step_ = std::make_unique<FrameStep>(config_);
-  status_live_ = step_->live();
+  step_ = std::make_unique<FrameStep>(config_);  // its period is set once the source has started
 
   client_ = std::make_unique<robot::RobotClient>(robot::make_channel(config_.robot),
                                                  robot::client_options(config_.robot), &rio_log_);

@@ -9,7 +9,6 @@
 #include "seamtrack/log/log.hpp"
 
 #include "seamtrack/common/error.hpp"
-#include "seamtrack/config/control_config.hpp"
 #include "seamtrack/runtime/daemon.hpp"
 #include "seamtrack/runtime/live_keys.hpp"
 
