@@ -44,6 +44,15 @@ nlohmann::json to_json(const GroundTruth& gt, RenderStatus status, bool with_cen
   nlohmann::json f = nlohmann::json::object();
   for (std::size_t k = 0; k < kFeatureCount; ++k) f[std::string(to_string(Feature(k)))] = to_json(gt.features[k]);
   j["features"] = f;
+  j["joint"] = std::string(to_string(gt.joint));
+  j["family"] = std::string(family(gt.joint));
+  const auto num = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(round6(x) + 0.0) : nlohmann::json(nullptr);
+  };
+  j["gap_mm"] = num(gt.gap_mm);
+  j["width_mm"] = num(gt.width_mm);
+  j["mismatch_mm"] = num(gt.mismatch_mm);
+  j["area_mm2"] = num(gt.area_mm2);
   j["arc_on"] = gt.arc_on;
   j["scrap_in_view"] = gt.scrap_in_view;
   if (with_centre_line) {

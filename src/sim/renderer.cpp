@@ -386,6 +386,20 @@ void Renderer::geometric_centre(GroundTruth& gt) const noexcept {
   }
 }
 
+void Renderer::measurements(GroundTruth& gt) const noexcept {
+  const auto to_plane = [this](const Vec2& q, Vec3& p) {
+    Hit hit{};
+    if (!locate(q.x(), q.y(), seam_s_, hit)) return false;
+    p = hit.world;
+    return true;
+  };
+  const Measures m = measure(profile_.measure, to_plane, plane_n_w_, path_.frame(seam_s_).up);
+  gt.gap_mm = m.gap_mm;
+  gt.width_mm = m.width_mm;
+  gt.mismatch_mm = m.mismatch_mm;
+  gt.area_mm2 = m.area_mm2;
+}
+
 void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
   // Two samples at one point: a corner, between faces or pieces.
   auto meets = [](const Sample& a, const Sample& b) { return a.ok && b.ok && (a.pixel - b.pixel).squaredNorm() < 1.0; };
@@ -523,6 +537,8 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
   gt.arc_on = gt.scrap_in_view = false;
   for (auto& f : gt.features) f = FeaturePoint{};
   gt.seam_point = FeaturePoint{};
+  gt.joint = scene_.joint.type;
+  gt.gap_mm = gt.width_mm = gt.mismatch_mm = gt.area_mm2 = kNaN;
   std::fill(light_.begin(), light_.end(), 0.0f);
   const std::uint64_t seed = mix(scene_.seed, frame);
   speckle_seed_ = std::uint32_t(seed);
@@ -551,6 +567,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
     geometric_centre(gt);
     gt.seam_feature = profile_.seam_feature;
     gt.seam_point = gt.features[std::size_t(profile_.seam_feature)];
+    measurements(gt);
     const std::span<const Sample> direct(samples_.data(), n_samples_);
     if (scene_.optics.ghost_ratio > 0)
       draw_samples(direct, float(scene_.optics.ghost_ratio), float(scene_.optics.ghost_offset_px));

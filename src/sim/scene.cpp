@@ -1,5 +1,6 @@
 #include "seamtrack/sim/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -29,21 +30,102 @@ bool enabled(const std::optional<Node>& n) { return n && (n->is_null() || n->get
 
 JointType joint_type(const Node& n) {
   const std::string t = n.as<std::string>();
-  for (JointType j : {JointType::v_groove, JointType::butt, JointType::lap, JointType::fillet, JointType::multi_pass,
-                      JointType::flat, JointType::step})
+  std::string names;
+  for (JointType j : kJointTypes) {
     if (t == to_string(j)) return j;
-  n.fail("unknown joint type (expected one of: v_groove, butt, lap, fillet, multi_pass, flat, step)");
+    names += (names.empty() ? "" : ", ") + std::string(to_string(j));
+  }
+  n.fail("unknown joint type (expected one of: " + names + ")");
+}
+
+Side side(const Node& n) {
+  const std::string s = n.as<std::string>();
+  if (s == "left") return Side::left;
+  if (s == "right") return Side::right;
+  n.fail("expected left or right");
+}
+
+LapEdge lap_edge(const Node& n) {
+  const std::string s = n.as<std::string>();
+  for (LapEdge e : {LapEdge::square, LapEdge::rounded, LapEdge::sheared})
+    if (s == to_string(e)) return e;
+  n.fail("expected square, rounded or sheared");
+}
+
+// Keys that shape one family only: given for another, they fail (they would be ignored).
+struct FamilyKey {
+  std::string_view key;
+  std::initializer_list<JointType> types;
+  std::string_view what;
+};
+void check_family_keys(const Node& n, JointType type) {
+  static const FamilyKey kKeys[] = {
+      {"bevel_angle_deg", {JointType::bevel}, "a bevel joint"},
+      {"square_side", {JointType::bevel}, "a bevel joint"},
+      {"root_radius", {JointType::u_groove}, "a u_groove joint"},
+      {"wall_angle_deg", {JointType::u_groove}, "a u_groove joint"},
+      {"seam_line", {JointType::butt}, "a butt joint"},
+      {"backing", {JointType::butt}, "a butt joint"},
+      {"web_side", {JointType::fillet}, "a fillet joint"},
+      {"rotation_deg", {JointType::fillet, JointType::outside_corner}, "a fillet or outside_corner joint"},
+      {"upper_side", {JointType::lap}, "a lap joint"},
+      {"edge", {JointType::lap}, "a lap joint"},
+  };
+  for (const auto& k : kKeys)
+    if (auto v = n.find(k.key); v && std::find(k.types.begin(), k.types.end(), type) == k.types.end())
+      v->fail("applies to " + std::string(k.what) + " only");
+}
+
+void parse_lap_edge(const Node& e, JointSpec& j) {
+  // edge: square | {type: rounded, radius: R} | {type: sheared, angle_deg: A}
+  if (!e.is_map()) {
+    j.edge = lap_edge(e);
+    return;
+  }
+  e.allow_only({"type", "radius", "angle_deg"});
+  j.edge = lap_edge(e.at("type"));
+  if (auto r = e.find("radius")) {
+    if (j.edge != LapEdge::rounded) r->fail("applies to a rounded edge only");
+    j.edge_radius = r->number_in(0.05, j.thickness);
+  }
+  if (auto a = e.find("angle_deg")) {
+    if (j.edge != LapEdge::sheared) a->fail("applies to a sheared edge only");
+    j.edge_angle = a->number_in(0, 45) * kDeg;
+  }
+  if (j.edge == LapEdge::rounded && !e.has("radius")) j.edge_radius = std::min(j.edge_radius, j.thickness);
 }
 
 JointSpec parse_joint(const Node& n) {
-  n.expect_map().allow_only({"type", "included_angle_deg", "depth", "root_gap", "root_face", "gap", "thickness",
-                             "height", "width", "mismatch", "half_width", "beads", "gap_change_per_m",
-                             "mismatch_change_per_m"});
+  n.expect_map().allow_only({"type",
+                             "included_angle_deg",
+                             "depth",
+                             "root_gap",
+                             "root_face",
+                             "gap",
+                             "thickness",
+                             "height",
+                             "width",
+                             "mismatch",
+                             "half_width",
+                             "beads",
+                             "gap_change_per_m",
+                             "mismatch_change_per_m",
+                             "bevel_angle_deg",
+                             "square_side",
+                             "root_radius",
+                             "wall_angle_deg",
+                             "seam_line",
+                             "backing",
+                             "web_side",
+                             "rotation_deg",
+                             "upper_side",
+                             "edge"});
   JointSpec j;
   j.type = joint_type(n.at("type"));
-  const double lo_angle = j.type == JointType::fillet ? 30 : 10;
-  j.included_angle = in(n, "included_angle_deg", lo_angle, j.type == JointType::fillet ? 150 : 120,
-                        j.type == JointType::fillet ? 90 : 60) *
+  check_family_keys(n, j.type);
+  const bool two_plates = j.type == JointType::fillet || j.type == JointType::outside_corner;
+  j.included_angle = in(n, "included_angle_deg", two_plates ? 30 : 10,
+                        j.type == JointType::outside_corner ? 175 : (two_plates ? 150 : 120), two_plates ? 90 : 60) *
                      kDeg;
   j.depth = in(n, "depth", 0.5, 60, j.depth);
   j.root_gap = in(n, "root_gap", 0, 10, j.root_gap);
@@ -56,7 +138,25 @@ JointSpec parse_joint(const Node& n) {
   j.half_width = in(n, "half_width", 5, 500, j.half_width);
   j.gap_rate = in(n, "gap_change_per_m", -50, 50, 0) / 1000.0;
   j.mismatch_rate = in(n, "mismatch_change_per_m", -50, 50, 0) / 1000.0;
+  j.bevel_angle = in(n, "bevel_angle_deg", 5, 70, j.bevel_angle / kDeg) * kDeg;
+  if (auto v = n.find("square_side")) j.square_side = side(*v);
+  j.root_radius = in(n, "root_radius", 0.5, 20, j.root_radius);
+  j.wall_angle = in(n, "wall_angle_deg", 0, 45, j.wall_angle / kDeg) * kDeg;
+  if (auto l = n.find("seam_line")) {
+    l->expect_map().allow_only({"width", "albedo"});
+    j.seam_line_width = in(*l, "width", 0, 5, j.seam_line_width);
+    j.seam_line_albedo = in(*l, "albedo", 0, 1, j.seam_line_albedo);
+  }
+  if (auto b = n.find("backing")) j.backing = b->as<bool>();
+  if (auto v = n.find("web_side")) j.web_side = side(*v);
+  j.rotation = in(n, "rotation_deg", -45, 45, 0) * kDeg;
+  if (auto v = n.find("upper_side")) j.upper_side = side(*v);
+  if (auto e = n.find("edge")) parse_lap_edge(*e, j);
   if (j.root_face >= j.depth) n.at("root_face").fail("root face must be smaller than the groove depth");
+  if (j.type == JointType::u_groove && j.depth - j.root_face < j.root_radius * (1 - std::sin(j.wall_angle)) - 1e-12)
+    n.fail(
+        "the rounded root does not fit under the plate top (need depth - root_face >= root_radius (1 - sin "
+        "wall_angle))");
   if (auto b = n.find("beads")) {
     if (j.type != JointType::multi_pass) b->fail("beads apply to a multi_pass joint only");
     b->expect_map().allow_only({"count", "fill", "crown"});
@@ -69,9 +169,15 @@ JointSpec parse_joint(const Node& n) {
     if (j.bead_fill >= j.depth - j.root_face)
       b->at("fill").fail("beads must stay below the groove edges (fill < depth - root_face)");
   }
-  const double top = 2 * (j.depth - j.root_face) * std::tan(j.included_angle / 2) + j.root_gap;
-  if ((j.type == JointType::v_groove || j.type == JointType::multi_pass) && top / 2 >= j.half_width)
-    n.fail("the groove is wider than the plates (raise half_width)");
+  const double wall = j.depth - j.root_face;
+  double top = 2 * wall * std::tan(j.included_angle / 2) + j.root_gap;  // groove top width
+  if (j.type == JointType::bevel) top = 2 * (wall * std::tan(j.bevel_angle) + j.root_gap / 2);
+  if (j.type == JointType::u_groove)
+    top = 2 * (j.root_gap / 2 + j.root_radius * std::cos(j.wall_angle) +
+               (wall - j.root_radius * (1 - std::sin(j.wall_angle))) * std::tan(j.wall_angle));
+  const bool groove = j.type == JointType::v_groove || j.type == JointType::multi_pass || j.type == JointType::bevel ||
+                      j.type == JointType::u_groove;
+  if (groove && top / 2 >= j.half_width) n.fail("the groove is wider than the plates (raise half_width)");
   if (j.type == JointType::step && j.width / 2 >= j.half_width) n.at("width").fail("the block is wider than the plate");
   return j;
 }
@@ -297,6 +403,36 @@ std::string_view to_string(JointType t) noexcept {
     case JointType::multi_pass: return "multi_pass";
     case JointType::flat: return "flat";
     case JointType::step: return "step";
+    case JointType::bevel: return "bevel";
+    case JointType::u_groove: return "u_groove";
+    case JointType::outside_corner: return "outside_corner";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Side s) noexcept { return s == Side::left ? "left" : "right"; }
+
+std::string_view to_string(LapEdge e) noexcept {
+  switch (e) {
+    case LapEdge::square: return "square";
+    case LapEdge::rounded: return "rounded";
+    case LapEdge::sheared: return "sheared";
+  }
+  return "unknown";
+}
+
+std::string_view family(JointType t) noexcept {
+  switch (t) {
+    case JointType::v_groove:
+    case JointType::u_groove: return "v-groove";
+    case JointType::bevel: return "bevel";
+    case JointType::butt: return "butt";
+    case JointType::lap: return "lap";
+    case JointType::fillet: return "fillet";
+    case JointType::outside_corner: return "outside-corner";
+    case JointType::multi_pass: return "multi-pass";
+    case JointType::flat:
+    case JointType::step: return "none";
   }
   return "unknown";
 }

@@ -20,6 +20,14 @@ const char* kJoints[] = {
     "{type: multi_pass, depth: 10, included_angle_deg: 60, beads: {count: 2, fill: 4, crown: 1}}",
     "{type: flat}",
     "{type: step, height: 6, width: 16}",
+    "{type: bevel, bevel_angle_deg: 45, depth: 8, root_gap: 1.5, root_face: 1.5, mismatch: 0.5}",
+    "{type: bevel, square_side: left, depth: 8, root_face: 1}",
+    "{type: u_groove, depth: 12, root_radius: 4, wall_angle_deg: 10, root_face: 1.5, root_gap: 1}",
+    "{type: butt, gap: 0, thickness: 6}",
+    "{type: butt, gap: 2, thickness: 4, backing: true}",
+    "{type: lap, thickness: 3, upper_side: right, edge: {type: rounded, radius: 1}}",
+    "{type: fillet, included_angle_deg: 120, root_gap: 1, web_side: right, rotation_deg: 15}",
+    "{type: outside_corner, included_angle_deg: 100, rotation_deg: -10}",
 };
 std::string scene(const std::string& joint, const std::string& extra = "") {
   return "seed: 7\njoint: " + joint + "\n" + extra;

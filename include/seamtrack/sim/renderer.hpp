@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -46,7 +47,13 @@ struct GroundTruth {
   geometry::Pose w_T_e = geometry::Pose::Identity();
   std::array<FeaturePoint, kFeatureCount> features{};
   Feature seam_feature = Feature::root;
-  FeaturePoint seam_point{};  // the point the tracker should follow
+  FeaturePoint seam_point{};              // the point the tracker should follow
+  JointType joint = JointType::v_groove;  // the scene's joint (family(joint): the catalogue family)
+  // Measurement truth in the laser plane, mm (docs/simulator.md); NaN where undefined.
+  double gap_mm = std::numeric_limits<double>::quiet_NaN();
+  double width_mm = std::numeric_limits<double>::quiet_NaN();
+  double mismatch_mm = std::numeric_limits<double>::quiet_NaN();
+  double area_mm2 = std::numeric_limits<double>::quiet_NaN();
   // Per image column: v of the stripe centre (sub-pixel), NaN where the column has
   // no stripe. Where the stripe crosses a column more than once, the brightest crossing.
   std::vector<float> centre_v;
@@ -105,6 +112,7 @@ private:
   void add_reflections(const Profile& p) noexcept;
   void ground_truth_line(GroundTruth& gt) noexcept;
   void geometric_centre(GroundTruth& gt) const noexcept;
+  void measurements(GroundTruth& gt) const noexcept;
   void draw_samples(std::span<const Sample> s, float scale, float dv) noexcept;
   void draw_run(std::span<const Sample> run, float scale, float dv, const double level[2]) noexcept;
   void draw_column_gauss(int u, double v, double sigma_near, double sigma_far, double peak, bool far_is_down) noexcept;

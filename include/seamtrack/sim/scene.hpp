@@ -12,15 +12,34 @@
 
 namespace seamtrack::sim {
 
-enum class JointType { v_groove, butt, lap, fillet, multi_pass, flat, step };
+enum class JointType { v_groove, butt, lap, fillet, multi_pass, flat, step, bevel, u_groove, outside_corner };
+inline constexpr JointType kJointTypes[] = {
+    JointType::v_groove, JointType::u_groove,       JointType::bevel,      JointType::butt, JointType::fillet,
+    JointType::lap,      JointType::outside_corner, JointType::multi_pass, JointType::flat, JointType::step};
+
+enum class Side { left, right };
+enum class LapEdge { square, rounded, sheared };
 
 // Cross-section parameters, mm and radians. Which ones apply depends on the type.
 struct JointSpec {
   JointType type = JointType::v_groove;
-  double included_angle = 1.0471975511965976;  // v_groove, multi_pass, fillet (60 deg)
-  double depth = 8.0;                          // groove depth (v_groove, multi_pass)
-  double root_gap = 0.0;                       // v_groove, multi_pass
-  double root_face = 0.0;                      // v_groove, multi_pass
+  double included_angle = 1.0471975511965976;  // v_groove, multi_pass, fillet, outside_corner (60 deg)
+  double depth = 8.0;                          // groove depth (v_groove, multi_pass, bevel, u_groove)
+  double root_gap = 0.0;                       // v_groove, multi_pass, bevel, u_groove; fillet: web off the flange
+  double root_face = 0.0;                      // v_groove, multi_pass, bevel, u_groove
+  double bevel_angle = 0.7853981633974483;     // bevel: the bevelled wall from the vertical (45 deg)
+  Side square_side = Side::right;              // bevel: the plate with the square edge
+  double root_radius = 4.0;                    // u_groove: radius of the rounded root
+  double wall_angle = 0.17453292519943295;     // u_groove: walls above the root from the vertical (10 deg)
+  double seam_line_width = 0.3;                // butt, closed (gap 0): the dark line's width
+  double seam_line_albedo = 0.12;              // and its reflectance
+  bool backing = false;                        // butt: a backing surface at the plate thickness, lit through the gap
+  Side web_side = Side::left;                  // fillet: the standing plate
+  double rotation = 0;                         // fillet, outside_corner: the joint turned in the cross-section (+: ccw)
+  Side upper_side = Side::left;                // lap: the upper plate
+  LapEdge edge = LapEdge::square;              // lap: the upper plate's edge
+  double edge_radius = 1.0;                    // lap, rounded: the top corner's radius
+  double edge_angle = 0.2617993877991494;      // lap, sheared: the edge face from the vertical, top set back (15 deg)
   double gap = 2.0;                            // butt
   double thickness = 10.0;                     // butt plates, lap upper plate
   double height = 10.0;                        // step block
@@ -161,5 +180,10 @@ Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& yaml_text, const std::string& name);
 
 std::string_view to_string(JointType type) noexcept;
+std::string_view to_string(Side side) noexcept;
+std::string_view to_string(LapEdge edge) noexcept;
+// The catalogue family as the extractor spells it (`vision.joint`): u_groove is a
+// v-groove, flat and step are "none".
+std::string_view family(JointType type) noexcept;
 
 }  // namespace seamtrack::sim

@@ -1,2 +1,2 @@
-# error: {file}:2:15: joint.type: 'cone': unknown joint type (expected one of: v_groove, butt, lap, fillet, multi_pass, flat, step)
+# error: {file}:2:15: joint.type: 'cone': unknown joint type (expected one of: v_groove, u_groove, bevel, butt, fillet, lap, outside_corner, multi_pass, flat, step)
 joint: {type: cone}

@@ -1,0 +1,8 @@
+# Lap joint, 3 mm upper plate on the right. Clean stripe, straight seam.
+name: lap_right
+seed: 1
+frames: 50
+joint: {type: lap, thickness: 3, upper_side: right}
+path: {start: [0, 0, 0], heading_deg: 0, segments: [{line: 400}]}
+motion: {speed: 10, fps: 25, start: 20}
+optics: {fwhm_px: 3.0, peak: 200}
