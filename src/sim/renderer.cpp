@@ -325,81 +325,6 @@ void Renderer::ground_truth_line(GroundTruth& gt) noexcept {
   }
 }
 
-void Renderer::fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept {
-  fp = FeaturePoint{};
-  const std::size_t k = std::size_t(f);
-  if (!p.has_feature[k] || f == Feature::centre || f == Feature::centre_foot) return;
-  fp.defined = true;
-  const Vec2 q = p.feature[k];
-  Hit hit{};
-  if (!locate(q.x(), q.y(), seam_s_, hit)) return;
-  fp.world = hit.world;
-  fp.camera = c_T_w_ * hit.world;
-  fp.end_effector = sensor_.e_T_c() * fp.camera;
-  if (auto px = sensor_.camera().project(fp.camera)) fp.pixel = *px;
-  fp.in_image = fp.pixel.x() >= -0.5 && fp.pixel.x() <= w_ - 0.5 && fp.pixel.y() >= -0.5 && fp.pixel.y() <= h_ - 0.5;
-  // On the stripe if it lies on a surface segment that is lit and seen (a corner
-  // lies on two: one of them may face away).
-  for (std::size_t i = 0; i < p.size && fp.in_image && !fp.on_stripe; ++i) {
-    const auto& s = p.segments[i];
-    const Vec2 e = s.b - s.a;
-    const double t = std::clamp((q - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    if ((s.a + t * e - q).norm() < 1e-6)
-      fp.on_stripe = sees(p, hit, q.x(), q.y(), i, true) && sees(p, hit, q.x(), q.y(), i, false);
-  }
-}
-
-void Renderer::geometric_centre(GroundTruth& gt) const noexcept {
-  auto& le = gt.features[std::size_t(Feature::left_edge)];
-  auto& re = gt.features[std::size_t(Feature::right_edge)];
-  if (!profile_.has_feature[std::size_t(Feature::centre)] || !le.defined || !re.defined) return;
-  auto& c = gt.features[std::size_t(Feature::centre)];
-  auto& foot = gt.features[std::size_t(Feature::centre_foot)];
-  c.defined = foot.defined = true;
-  // (32) on the clean profile, between the edges, against the main vector through them.
-  const Vec2 a = le.pixel, b = re.pixel;
-  if (b.x() == a.x()) return;
-  const double slope = (b.y() - a.y()) / (b.x() - a.x());
-  double area = 0, mu = 0, mv = 0;
-  const int u0 = std::max(0, int(std::ceil(std::min(a.x(), b.x())))),
-            u1 = std::min(w_ - 1, int(std::floor(std::max(a.x(), b.x()))));
-  for (int u = u0; u <= u1; ++u) {
-    const double yp = clean_v_[std::size_t(u)];
-    if (std::isnan(yp)) continue;
-    const double yv = a.y() + slope * (u - a.x());
-    area += yp - yv;
-    mu += u * (yp - yv);
-    mv += 0.5 * (yp * yp - yv * yv);
-  }
-  if (area == 0) return;
-  c.pixel = {mu / area, mv / area};
-  const Vec2 d = (b - a).normalized();
-  foot.pixel = a + (c.pixel - a).dot(d) * d;
-  for (FeaturePoint* fp : {&c, &foot}) {
-    fp->in_image =
-        fp->pixel.x() >= -0.5 && fp->pixel.x() <= w_ - 0.5 && fp->pixel.y() >= -0.5 && fp->pixel.y() <= h_ - 0.5;
-    if (const auto hit = sensor_.pixel_to_camera(fp->pixel)) {
-      fp->camera = hit.point;
-      fp->end_effector = sensor_.e_T_c() * hit.point;
-      fp->world = gt.w_T_e * fp->end_effector;
-    }
-  }
-}
-
-void Renderer::measurements(GroundTruth& gt) const noexcept {
-  const auto to_plane = [this](const Vec2& q, Vec3& p) {
-    Hit hit{};
-    if (!locate(q.x(), q.y(), seam_s_, hit)) return false;
-    p = hit.world;
-    return true;
-  };
-  const Measures m = measure(profile_.measure, to_plane, plane_n_w_, path_.frame(seam_s_).up);
-  gt.gap_mm = m.gap_mm;
-  gt.width_mm = m.width_mm;
-  gt.mismatch_mm = m.mismatch_mm;
-  gt.area_mm2 = m.area_mm2;
-}
-
 void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) noexcept {
   // Two samples at one point: a corner, between faces or pieces.
   auto meets = [](const Sample& a, const Sample& b) { return a.ok && b.ok && (a.pixel - b.pixel).squaredNorm() < 1.0; };
@@ -437,7 +362,7 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
     const SeamFrame f = path_.frame(s_arc);
     const Vec2 root =
         profile_.has_feature[std::size_t(Feature::root)] ? profile_.feature[std::size_t(Feature::root)] : Vec2::Zero();
-    const Vec3 pc = c_T_w_ * f.point(root.x(), root.y());
+    const Vec3 pc = c_T_w_ * f.point(root.x() + d.arc.lateral, root.y());
     if (auto px = sensor_.camera().project(pc)) {
       arc_px = *px;
       arc_seen = true;
@@ -535,6 +460,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
   gt.frame = frame;
   gt.w_T_e = w_T_e;
   gt.arc_on = gt.scrap_in_view = false;
+  gt.n_dropouts = 0;
   for (auto& f : gt.features) f = FeaturePoint{};
   gt.seam_point = FeaturePoint{};
   gt.joint = scene_.joint.type;
@@ -573,6 +499,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
       draw_samples(direct, float(scene_.optics.ghost_ratio), float(scene_.optics.ghost_offset_px));
     if (n_reflected_ > 0) draw_samples({reflected_.data(), n_reflected_}, 1.0f, 0.0f);
     draw_samples(direct, 1.0f, 0.0f);
+    draw_dropouts(seed, gt);
   } else {
     std::fill(gt.centre_v.begin(), gt.centre_v.end(), float(kNaN));
     std::fill(gt.centre_intensity.begin(), gt.centre_intensity.end(), 0.0f);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "seamtrack/sim/random.hpp"
 #include "seamtrack/sim/renderer.hpp"
 
 namespace seamtrack::sim {
@@ -138,6 +139,35 @@ void Renderer::draw_run(std::span<const Sample> run, float scale, float dv, cons
       }
     }
   }
+}
+
+// Dims the stripe drawn so far (direct, ghost, reflections: not the arc, not spatter) over
+// a few column stretches, with 4 px ramps at their ends; the truth follows.
+void Renderer::draw_dropouts(std::uint64_t seed, GroundTruth& gt) noexcept {
+  const auto& d = scene_.disturbances.dropout;
+  if (!d.enabled) return;
+  constexpr double kRamp = 4;
+  SplitMix rng(seed ^ 0x64726f70ull);
+  const std::size_t w = std::size_t(w_);
+  for (int i = 0; i < std::min(d.count, kMaxDropouts); ++i) {
+    const double len = d.length_px * (0.5 + rng.uniform());
+    const double u0 = rng.uniform() * w_ - len / 2, u1 = u0 + len;
+    gt.dropouts[gt.n_dropouts++] = {float(u0), float(u1)};
+    const int a = std::max(0, int(std::ceil(u0))), b = std::min(w_ - 1, int(std::floor(u1)));
+    for (int u = a; u <= b; ++u) {
+      const double inside = std::min(u - u0, u1 - u);
+      const float f = float(d.residual + (1 - d.residual) * (1 - std::clamp(inside / kRamp, 0.0, 1.0)));
+      gt.centre_intensity[std::size_t(u)] *= f;
+      for (std::size_t v = 0; v < std::size_t(h_); ++v) light_[v * w + std::size_t(u)] *= f;
+    }
+  }
+  // A feature in a stretch dimmed below half is not seen.
+  if (d.residual >= 0.5) return;
+  for (auto& fp : gt.features)
+    for (std::size_t k = 0; k < gt.n_dropouts && fp.on_stripe; ++k)
+      if (fp.pixel.x() > gt.dropouts[k][0] + kRamp / 2 && fp.pixel.x() < gt.dropouts[k][1] - kRamp / 2)
+        fp.on_stripe = false;
+  gt.seam_point.on_stripe = gt.features[std::size_t(gt.seam_feature)].on_stripe;
 }
 
 }  // namespace seamtrack::sim

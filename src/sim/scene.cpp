@@ -297,14 +297,15 @@ OpticsSpec parse_optics(const Node& n) {
 }
 
 Disturbances parse_disturbances(const Node& n, std::uint64_t seed, double path_length) {
-  n.expect_map().allow_only({"arc", "spatter", "smoke", "reflection", "dirt", "scrap"});
+  n.expect_map().allow_only({"arc", "spatter", "smoke", "reflection", "dirt", "scrap", "dropout"});
   Disturbances d;
   if (auto a = n.find("arc"); enabled(a)) {
     d.arc.enabled = true;
     if (!a->is_null()) {
       a->expect_map().allow_only(
-          {"enabled", "behind", "intensity", "radius", "halo_radius", "halo_intensity", "flicker"});
+          {"enabled", "behind", "lateral", "intensity", "radius", "halo_radius", "halo_intensity", "flicker"});
       d.arc.behind = in(*a, "behind", 0, 200, d.arc.behind);
+      d.arc.lateral = in(*a, "lateral", -100, 100, d.arc.lateral);
       d.arc.intensity = in(*a, "intensity", 0, 1e5, d.arc.intensity);
       d.arc.radius = in(*a, "radius", 0.1, 50, d.arc.radius);
       d.arc.halo_radius = in(*a, "halo_radius", 0.1, 200, d.arc.halo_radius);
@@ -376,6 +377,18 @@ Disturbances parse_disturbances(const Node& n, std::uint64_t seed, double path_l
       const double len = dirt.length_min + rng.uniform() * (dirt.length_max - dirt.length_min);
       const double y0 = -15 + 30 * rng.uniform(), wy = 3 + 20 * rng.uniform();
       dirt.patches.push_back({s0, s0 + len, y0 - wy / 2, y0 + wy / 2, dirt.reflectance * rng.uniform()});
+    }
+  }
+  if (auto s = n.find("dropout"); enabled(s)) {
+    d.dropout.enabled = true;
+    if (!s->is_null()) {
+      s->expect_map().allow_only({"enabled", "count", "length_px", "residual"});
+      if (auto c = s->find("count")) {
+        d.dropout.count = c->as<int>();
+        if (d.dropout.count < 0 || d.dropout.count > kMaxDropouts) c->fail("must be in [0, 8]");
+      }
+      d.dropout.length_px = in(*s, "length_px", 1, 1000, d.dropout.length_px);
+      d.dropout.residual = in(*s, "residual", 0, 1, d.dropout.residual);
     }
   }
   if (auto s = n.find("scrap"); enabled(s)) {

@@ -1,5 +1,7 @@
 // seam-render --scene S.yaml --out DIR [--frames N]: renders a frame sequence along
 // the scene's seam, writing DIR/frame_NNNNNN.png and DIR/ground_truth.jsonl.
+// seam-render --random N --seed S --out DIR [--start K] [--clean] [--joint TYPE]: N random
+// scenes (indices K..K+N-1 of set S), one frame each, with the draw in each JSON line.
 // seam-render measure IMAGE...: stripe statistics of real or rendered frames.
 // seam-render montage --out OUT.png [--scale S] [--columns N] [--minimum] IMAGE...: a contact
 // sheet (or, with --minimum, the pixel-wise minimum of the images: the chapter's (20)).
@@ -18,6 +20,7 @@
 
 #include "seamtrack/common/error.hpp"
 #include "seamtrack/sim/ground_truth_json.hpp"
+#include "seamtrack/sim/random_scene.hpp"
 #include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/stripe_stats.hpp"
 
@@ -118,6 +121,57 @@ int render(const std::string& scene_path, const std::string& out_dir, int frames
   return failed == frames ? 1 : 0;
 }
 
+struct RandomRun {
+  std::uint64_t count = 0, seed = 1, start = 0;
+  bool clean = false;
+  std::string joint;
+};
+
+int render_random(const RandomRun& run, const std::string& out_dir, bool centre_line, bool marks) {
+  sim::RandomSceneOptions options;
+  options.disturbances = !run.clean;
+  if (!run.joint.empty()) {
+    for (sim::JointType t : sim::kJointTypes)
+      if (run.joint == sim::to_string(t)) options.joint = t;
+    if (!options.joint) throw Error("seam-render: --joint: unknown joint type '" + run.joint + "'");
+  }
+  fs::create_directories(out_dir);
+  std::ofstream jsonl(fs::path(out_dir) / "ground_truth.jsonl");
+  if (!jsonl) throw Error("seam-render: cannot write " + (fs::path(out_dir) / "ground_truth.jsonl").string());
+  int failed = 0;
+  cv::Mat image;
+  for (std::uint64_t i = run.start; i < run.start + run.count; ++i) {
+    const sim::RandomScene rs = sim::draw_random_scene(run.seed, i, options);
+    sim::Renderer renderer(rs.scene);
+    image.create(renderer.height(), renderer.width(), CV_8UC1);
+    sim::GroundTruth gt = renderer.make_ground_truth();
+    const common::MutableImageView view{image.data, image.cols, image.rows, std::ptrdiff_t(image.step)};
+    const auto status = renderer.render_frame(0, view, gt);
+    if (status != sim::RenderStatus::ok) {
+      ++failed;
+      std::fprintf(stderr, "seam-render: scene %llu: %s\n", static_cast<unsigned long long>(i),
+                   std::string(sim::to_string(status)).c_str());
+    }
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(i));
+    nlohmann::json j = sim::to_json(gt, status, centre_line);
+    j["image"] = name;
+    j["draw"] = sim::to_json(rs.draw);
+    j["scene"] = sim::to_json(rs.scene);
+    if (!cv::imwrite((fs::path(out_dir) / name).string(), image))
+      throw Error("seam-render: cannot write " + (fs::path(out_dir) / name).string());
+    jsonl << j.dump() << '\n';
+    if (marks) {
+      std::snprintf(name, sizeof name, "frame_%06llu_gt.png", static_cast<unsigned long long>(i));
+      annotate(image, gt, fs::path(out_dir) / name);
+    }
+  }
+  std::fprintf(stderr, "seam-render: %llu random scenes of set %llu into %s (%d without a seam crossing)\n",
+               static_cast<unsigned long long>(run.count), static_cast<unsigned long long>(run.seed), out_dir.c_str(),
+               failed);
+  return failed > 0 ? 1 : 0;
+}
+
 int measure(const std::vector<std::string>& images) {
   std::printf("%s\n", sim::StripeStats::header().c_str());
   int bad = 0;
@@ -145,6 +199,14 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output directory (PNG frames + ground_truth.jsonl)");
   app.add_option("--frames", frames, "frames to render (default: the scene's `frames`)")->check(CLI::Range(1, 1000000));
   app.add_flag("--no-centre-line", no_centre_line, "leave the per-column centre line out of the JSON lines");
+  RandomRun random;
+  auto* random_opt =
+      app.add_option("--random", random.count, "render N random scenes, one frame each (docs/simulator.md)")
+          ->check(CLI::Range(1, 10000000));
+  app.add_option("--seed", random.seed, "random scenes: the set seed");
+  app.add_option("--start", random.start, "random scenes: the first index");
+  app.add_flag("--clean", random.clean, "random scenes: no welding disturbances");
+  app.add_option("--joint", random.joint, "random scenes: only this joint.type");
   std::vector<std::string> images;
   auto* meas = app.add_subcommand("measure", "stripe statistics (FWHM, skew, saturation, speckle, background, ghosts)");
   meas->add_option("images", images, "8-bit grey images")->required()->check(CLI::ExistingFile);
@@ -165,6 +227,13 @@ int main(int argc, char** argv) {
   try {
     if (meas->parsed()) return measure(images);
     if (mont->parsed()) return montage(sheet, scale, columns, minimum, tiles);
+    if (random_opt->count() > 0) {
+      if (out.empty() || !scene.empty()) {
+        std::fprintf(stderr, "seam-render: --random needs --out and no --scene\n%s", app.help().c_str());
+        return 2;
+      }
+      return render_random(random, out, !no_centre_line, marks);
+    }
     if (scene.empty() || out.empty()) {
       std::fprintf(stderr, "seam-render: --scene and --out are required\n%s", app.help().c_str());
       return 2;

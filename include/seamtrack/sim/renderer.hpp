@@ -61,6 +61,9 @@ struct GroundTruth {
   std::vector<std::uint8_t> crossings;  // how many times the stripe crosses the column
   bool arc_on = false;
   bool scrap_in_view = false;
+  // Dropout stretches drawn in this frame, [u0, u1] px (features there are off the stripe).
+  std::array<std::array<float, 2>, kMaxDropouts> dropouts{};
+  std::size_t n_dropouts = 0;
 };
 
 class Renderer {
@@ -119,6 +122,7 @@ private:
   void draw_row_gauss(int v, double u, double sigma, double peak) noexcept;
   void draw_disc(const geometry::Vec2& c, double sigma, double peak) noexcept;
   void draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept;
+  void draw_dropouts(std::uint64_t seed, GroundTruth& gt) noexcept;
   void compose(std::uint64_t seed, common::MutableImageView out) noexcept;
   double dirt_factor(double s, double y) const noexcept;
 

@@ -104,6 +104,7 @@ struct OpticsSpec {
 struct ArcSpec {
   bool enabled = false;
   double behind = 25.0;       // mm behind the stripe along the seam
+  double lateral = 0;         // mm to the right of the root (beside the seam)
   double intensity = 400.0;   // grey levels at the core (saturates)
   double radius = 2.0;        // core radius, mm
   double halo_radius = 12.0;  // halo radius, mm
@@ -127,6 +128,16 @@ struct SmokeSpec {
 struct ReflectionSpec {
   bool enabled = false;
   double ratio = 0.25;  // reflected stripe brightness / direct
+};
+
+// Stretches of the stripe missing (absorbing scale, a shadowed or wet patch): per frame,
+// `count` stretches at random columns, each about length_px long, the stripe dimmed to `residual`.
+inline constexpr int kMaxDropouts = 8;
+struct DropoutSpec {
+  bool enabled = false;
+  int count = 2;
+  double length_px = 30;
+  double residual = 0.05;
 };
 
 struct DirtPatch {
@@ -159,6 +170,7 @@ struct Disturbances {
   ReflectionSpec reflection;
   DirtSpec dirt;
   ScrapSpec scrap;
+  DropoutSpec dropout;
 };
 
 struct Scene {
