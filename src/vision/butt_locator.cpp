@@ -1,29 +1,96 @@
 #include "seamtrack/vision/butt_locator.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "seamtrack/vision/joint_measure.hpp"
 
 namespace seamtrack::vision {
 
+using geometry::Vec2;
+
+namespace {
+constexpr double kRiseInliers = 3.0;    // rises_between: nearer than both plates by this many inlier widths
+constexpr double kClosedLight = 0.05;   // lit_along_plates: a closed seam's line keeps this share of the light ...
+constexpr double kClosedMinGrey = 6.0;  // ... and at least this many grey levels above its surroundings
+constexpr int kPeakRows = 2;            // a column's stripe peak: within this many rows of the line
+constexpr int kSurroundRows = 6;        // its surroundings: this many rows off the line
+constexpr int kReferenceColumns = 9;    // the plate's light: median over this many columns before the end
+}  // namespace
+
 ButtLocator::ButtLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), pieces_(config.features, width) {}
+    : cfg_(config.features), pieces_(config.features, width), surfaces_(config.features, width) {}
+
+// A centre between the plates' ends nearer the camera than both plates' lines: a bump
+// or a block's top, not a gap.
+bool ButtLocator::rises_between(const LocatorInput& in, const StripePieces& p) const noexcept {
+  const int far0 = far_side(in.sensor, p.lines[0]), far1 = far_side(in.sensor, p.lines[1]);
+  const double rise = kRiseInliers * cfg_.ransac_inlier_px;
+  for (std::size_t i = 0; i < in.measured.size; ++i) {
+    const Vec2 q(in.measured.u[i], in.measured.v[i]);
+    if (q.x() <= p.ends[0].x() || q.x() >= p.ends[1].x()) continue;
+    if (far0 * p.lines[0].distance(q) < -rise && far1 * p.lines[1].distance(q) < -rise) return true;
+  }
+  return false;
+}
+
+// Light on the plates' line inside the hole, above its own surroundings (broad glow
+// cancels): a closed seam's dark line, not an open gap.
+bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept {
+  const common::ImageView& f = in.frame;
+  auto peak = [&](int c, double v) {
+    const int r0 = static_cast<int>(std::lround(v));
+    if (c < 0 || c >= f.width || r0 - kSurroundRows < 0 || r0 + kSurroundRows >= f.height) return 0.0;
+    int best = 0;
+    for (int r = r0 - kPeakRows; r <= r0 + kPeakRows; ++r) best = std::max(best, static_cast<int>(f.at(r, c)));
+    const int around = std::min(f.at(r0 - kSurroundRows, c), f.at(r0 + kSurroundRows, c));
+    return static_cast<double>(best - around);
+  };
+  double ref[kReferenceColumns];
+  const int a = static_cast<int>(std::floor(p.ends[0].x()));
+  for (int j = 0; j < kReferenceColumns; ++j) ref[j] = peak(a - 2 - j, on_line(p.lines[0], a - 2 - j).y());
+  std::nth_element(ref, ref + kReferenceColumns / 2, ref + kReferenceColumns);
+  const double need = std::max(kClosedMinGrey, kClosedLight * ref[kReferenceColumns / 2]);
+  // The hole's inner columns (its edge columns are half lit anyway); the middle one at least.
+  int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
+  if (c1 < c0) c0 = c1 = static_cast<int>(std::lround(0.5 * (p.ends[0].x() + p.ends[1].x())));
+  int lit = 0, n = 0;
+  for (int c = c0; c <= c1; ++c, ++n)
+    lit += peak(c, 0.5 * (on_line(p.lines[0], c).y() + on_line(p.lines[1], c).y())) >= need;
+  return 2 * lit > n;
+}
 
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
   if (!find_break(in.measured, cfg_, kHolesOnly, le, rs)) return no_features(out, "butt: no gap in the stripe");
   StripePieces p;
   if (!pieces_.fit(in, le, rs, false, p, out)) return false;
-  const geometry::Vec2 &a = p.ends[0], &b = p.ends[1];
+  Vec2 a = p.ends[0], b = p.ends[1];
   if (b.x() <= a.x()) return no_features(out, "butt: the stripe pieces overlap, no gap");
   // A stripe that fades over a dark, low-reflectance band leaves a long hole
   // with nothing of a joint in it: missing stripe, not a gap.
   if (cfg_.max_gap_px > 0 && b.x() - a.x() > cfg_.max_gap_px)
     return no_features(out, "butt: the stripe is missing over more than max_gap_px (a dim surface, not a gap)");
+  if (rises_between(in, p)) return no_features(out, "butt: the stripe rises between the plates (not a gap)");
+  if (surfaces_.returns_to(in.measured, p.lines[1], p.lines[0], b.x(), +1) ||
+      surfaces_.returns_to(in.measured, p.lines[0], p.lines[1], a.x(), -1))
+    return no_features(out, "butt: the stripe steps back to the other plate's surface (a raised block, not a butt)");
+  const bool closed = lit_along_plates(in, p);
+  geometry::Vec3 xa = p.ends_xyz[0], xb = p.ends_xyz[1];
+  if (closed) {  // both edges at the dark line's centre
+    const double uc = 0.5 * (a.x() + b.x());
+    a = on_line(p.lines[0], uc), b = on_line(p.lines[1], uc);
+    const auto ha = in.sensor.pixel_to_camera(a), hb = in.sensor.pixel_to_camera(b);
+    if (!ha || !hb) return no_features(out, "butt: the seam line does not triangulate");
+    xa = ha.point, xb = hb.point;
+  }
   add_feature(out, FeatureName::left_edge, a, p.confidence);
   add_feature(out, FeatureName::right_edge, b, p.confidence);
   // The middle of the gap in 3-D (the image midpoint is off by perspective).
-  const auto mid = in.sensor.camera_to_pixel(0.5 * (p.ends_xyz[0] + p.ends_xyz[1]));
+  const auto mid = in.sensor.camera_to_pixel(0.5 * (xa + xb));
   out.seam.uv = mid ? *mid : 0.5 * (a + b);
   measure_groove(in.sensor, a, b, p.lines[0], in.measured, out);
+  if (closed) out.gap_mm = 0;
   return true;
 }
 

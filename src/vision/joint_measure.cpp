@@ -38,12 +38,10 @@ void measure_groove(const geometry::SensorModel& sensor, const geometry::Vec2& l
   out.area_mm2 = 0.5 * acc.norm();
 }
 
-void measure_step(const geometry::SensorModel& sensor, const geometry::Vec2& edge, const geometry::Vec2& root,
-                  const Line2& left_plate, FrameResult& out) noexcept {
+void measure_step(const geometry::SensorModel& sensor, const geometry::Vec2& root, const Line2& upper_plate,
+                  FrameResult& out) noexcept {
   out.gap_mm = out.mismatch_mm = out.area_mm2 = kNaN;
-  const auto a = sensor.pixel_to_camera(edge), b = sensor.pixel_to_camera(root);
-  if (!a || !b) return;
-  out.mismatch_mm = distance_from_plate(sensor, left_plate, b.point);
+  if (const auto r = sensor.pixel_to_camera(root)) out.mismatch_mm = distance_from_plate(sensor, upper_plate, r.point);
 }
 
 }  // namespace seamtrack::vision

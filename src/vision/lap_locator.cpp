@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
 
@@ -12,25 +13,35 @@ using geometry::Vec2;
 using geometry::Vec3;
 
 namespace {
-constexpr double kMinStepNoise = 8.0;    // find_step: the smallest offset, in fit residuals ...
-constexpr double kMinStepInliers = 3.0;  // ... and in RANSAC inlier widths
-constexpr double kStepMaxAngle = 0.05;   // find_step: the two sides' largest angle, rad
-constexpr int kMaxStepTests = 64;        // find_step: splits fitted at most
+constexpr double kMinStepNoise = 8.0;     // find_step: the smallest offset, in fit residuals ...
+constexpr double kMinStepInliers = 3.0;   // ... and in RANSAC inlier widths
+constexpr double kStepMaxAngle = 0.05;    // find_step: the two sides' largest angle, rad
+constexpr int kMaxStepTests = 64;         // find_step: splits fitted at most
+constexpr double kOffPlateInliers = 2.0;  // a face centre: off both plates' lines by this many inlier widths
+constexpr int kMinFacePoints = 4;         // a seen face: at least this many centres ...
+constexpr double kMinFaceShare = 0.4;     // ... over this share of the step's height
+constexpr double kMinFaceAngle = 0.6;     // ... at least this steep to the plates, rad
+constexpr double kNearStripePx = 3.0;     // the root: within the edge-root distance plus this of a centre
 }  // namespace
 
 LapLocator::LapLocator(const VisionSettings& config, int width)
     : cfg_(config.features),
       min_jump_px_(3 * config.stripe.neighbour_max_jump_px),
       pieces_(config.features, width),
-      refiner_(config.features, width) {}
+      surfaces_(config.features, width) {}
 
 bool LapLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
-  if (find_break(in.measured, cfg_, min_jump_px_, le, rs)) return from_pieces(in, le, rs, false, out);
-  const CornerCandidates& cs = in.candidates;
-  if (cs.count == 0) return from_small_step(in, "no turning point in the stripe", out);
-  // The step: the adjacent pair of opposite-curvature turning points with the
-  // largest combined second difference.
+  if (find_break(in.measured, cfg_, min_jump_px_, le, rs) || find_face(in.candidates, in.measured, le, rs))
+    return read(in, le, rs, false, out);
+  if (find_step(in.measured, le, rs)) return read(in, le, rs, true, out);
+  return no_features(out, in.candidates.count == 0 ? "no turning point in the stripe" : "lap: no step in the stripe");
+}
+
+// The step face seen: the adjacent pair of opposite-curvature turning points with the
+// largest combined second difference; the pieces split around them.
+bool LapLocator::find_face(const CornerCandidates& cs, const Polyline& measured, int& left_end,
+                           int& right_start) const noexcept {
   int a = -1;
   double best = 0;
   for (std::size_t i = 0; i + 1 < cs.count; ++i) {
@@ -39,46 +50,77 @@ bool LapLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
     const double s = std::abs(p.d2) + std::abs(q.d2);
     if (s > best) best = s, a = static_cast<int>(i);
   }
-  if (a < 0) return from_small_step(in, "lap: no step in the stripe", out);
-  Corner corners[2];
-  Line2 lines[3];
-  for (int j = 0; j < 2; ++j) corners[j].u = cs.items[uz(a + j)].uv.x(), corners[j].uv = cs.items[uz(a + j)].uv;
-  if (!refiner_.refine(in.measured, corners, 2, lines))
-    return no_features(out, "lap: a plate or the step face is too short to fit");
-  const auto h0 = in.sensor.pixel_to_camera(corners[0].uv), h1 = in.sensor.pixel_to_camera(corners[1].uv);
-  if (!h0 || !h1) return no_features(out, "lap: the corners do not triangulate");
-  const int e = h0.point.norm() < h1.point.norm() ? 0 : 1;
-  add_feature(out, FeatureName::edge, corners[e].uv, corners[e].confidence);
-  add_feature(out, FeatureName::root, corners[1 - e].uv, corners[1 - e].confidence);
-  out.seam.uv = corners[1 - e].uv;
-  measure_step(in.sensor, corners[e].uv, corners[1 - e].uv, lines[0], out);
+  if (a < 0) return false;
+  const double u0 = cs.items[uz(a)].uv.x(), u1 = cs.items[uz(a + 1)].uv.x();
+  left_end = right_start = -1;
+  for (std::size_t i = 0; i < measured.size; ++i) {
+    if (measured.u[i] <= u0) left_end = static_cast<int>(i);
+    if (measured.u[i] >= u1 && right_start < 0) right_start = static_cast<int>(i);
+  }
+  return left_end >= cfg_.min_segment_points - 1 && right_start > left_end &&
+         static_cast<int>(measured.size) - right_start >= cfg_.min_segment_points;
+}
+
+// The seen face: the centres between the pieces' ends off both plates' lines, a
+// straight line steep to the plates over a good share of the step.
+bool LapLocator::face_line(const Polyline& measured, const StripePieces& p, Line2& face) const noexcept {
+  const double off = kOffPlateInliers * cfg_.ransac_inlier_px;
+  const double u0 = std::min(p.ends[0].x(), p.ends[1].x()), u1 = std::max(p.ends[0].x(), p.ends[1].x());
+  std::size_t i0 = measured.size, i1 = 0;
+  for (std::size_t i = 0; i < measured.size; ++i) {
+    const Vec2 q(measured.u[i], measured.v[i]);
+    if (q.x() < u0 - 1 || q.x() > u1 + 1) continue;
+    if (std::abs(p.lines[0].distance(q)) <= off || std::abs(p.lines[1].distance(q)) <= off) continue;
+    i0 = std::min(i0, i), i1 = i + 1;
+  }
+  if (i1 <= i0 || static_cast<int>(i1 - i0) < kMinFacePoints) return false;
+  const auto l = fit_line({measured.u.data() + i0, i1 - i0}, {measured.v.data() + i0, i1 - i0});
+  if (!l || l->rms > cfg_.ransac_inlier_px) return false;
+  if (angle_between(*l, p.lines[0]) < kMinFaceAngle || angle_between(*l, p.lines[1]) < kMinFaceAngle) return false;
+  const Vec2 a(measured.u[i0], measured.v[i0]), b(measured.u[i1 - 1], measured.v[i1 - 1]);
+  const double step = std::abs(p.lines[1].distance(on_line(p.lines[0], 0.5 * (a.x() + b.x()))));
+  if (std::abs(l->along(b) - l->along(a)) < kMinFaceShare * step) return false;
+  face = *l;
   return true;
 }
 
-bool LapLocator::from_small_step(const LocatorInput& in, const char* why, FrameResult& out) noexcept {
-  int le = -1, rs = -1;
-  return find_step(in.measured, le, rs) ? from_pieces(in, le, rs, true, out) : no_features(out, why);
-}
-
-// With the step face unseen: the nearer piece is the upper plate; the inner corner
-// lies under its edge, square to the lower plate.
-bool LapLocator::from_pieces(const LocatorInput& in, int left_end, int right_start, bool step_only,
-                             FrameResult& out) noexcept {
+bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, bool step_only,
+                      FrameResult& out) noexcept {
   StripePieces p;
   if (!pieces_.fit(in, left_end, right_start, step_only, p, out)) return false;
-  const bool a_upper = p.ends_xyz[0].norm() < p.ends_xyz[1].norm();
-  const Vec3 e = a_upper ? p.ends_xyz[0] : p.ends_xyz[1];
-  const Line2& lower = p.lines[a_upper ? 1 : 0];
-  const auto l0 = in.sensor.pixel_to_camera(lower.at(-50)), l1 = in.sensor.pixel_to_camera(lower.at(50));
-  if (!l0 || !l1) return no_features(out, "lap: the lower plate does not triangulate");
-  const Vec3 d = (l1.point - l0.point).normalized();
-  const auto root = in.sensor.camera_to_pixel(l0.point + d * d.dot(e - l0.point));
-  if (!root) return no_features(out, "lap: the inner corner does not project");
-  const Vec2& edge = a_upper ? p.ends[0] : p.ends[1];
+  // The upper plate: the piece on the camera's side of the other's line.
+  const int far = far_side(in.sensor, p.lines[1]);
+  if (far == 0) return no_features(out, "lap: the plates do not triangulate");
+  const int up = far * p.lines[1].distance(p.ends[0]) < 0 ? 0 : 1;
+  const Line2 &upper = p.lines[up], &lower = p.lines[1 - up];
+  const int away = up == 0 ? -1 : 1;  // from the step over the upper plate
+  Vec2 edge = p.ends[up], root;
+  double conf = p.confidence;
+  Line2 face;
+  if (!step_only && face_line(in.measured, p, face)) {
+    const auto r = intersect(face, lower), e = intersect(face, upper);
+    if (!r || !e) return no_features(out, "lap: the step face does not meet the plates");
+    root = *r, edge = *e;
+  } else {
+    // Hidden under the edge: the foot of the edge on the lower plate's 3-D line (a square edge).
+    const auto l0 = in.sensor.pixel_to_camera(lower.at(-50)), l1 = in.sensor.pixel_to_camera(lower.at(50));
+    if (!l0 || !l1) return no_features(out, "lap: the lower plate does not triangulate");
+    const Vec3 d = (l1.point - l0.point).normalized(), e = p.ends_xyz[up];
+    const auto r = in.sensor.camera_to_pixel(l0.point + d * d.dot(e - l0.point));
+    if (!r) return no_features(out, "lap: the inner corner does not project");
+    root = *r;
+    conf *= 0.8;  // inferred
+  }
+  if (surfaces_.returns_to(in.measured, upper, lower, edge.x(), away))
+    return no_features(out, "lap: the stripe steps back to the lower surface beyond the upper plate (a raised block)");
+  const std::size_t n = in.measured.size;
+  if (root.x() < in.measured.u[0] || root.x() > in.measured.u[n - 1] ||
+      distance_to_stripe(in.measured, root) > (edge - root).norm() + kNearStripePx)
+    return no_features(out, "lap: the inner corner lies off the stripe");
   add_feature(out, FeatureName::edge, edge, p.confidence);
-  add_feature(out, FeatureName::root, *root, 0.8 * p.confidence);  // hidden under the edge: inferred
-  out.seam.uv = *root;
-  measure_step(in.sensor, edge, *root, p.lines[0], out);
+  add_feature(out, FeatureName::root, root, conf);
+  out.seam.uv = root;
+  measure_step(in.sensor, root, upper, out);
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include "seamtrack/vision/geometric_centre.hpp"
 #include "seamtrack/vision/lap_locator.hpp"
 #include "seamtrack/vision/multi_pass_locator.hpp"
+#include "seamtrack/vision/outside_corner_locator.hpp"
 #include "seamtrack/vision/second_difference.hpp"
 #include "seamtrack/vision/v_groove_locator.hpp"
 
@@ -39,6 +40,7 @@ Pipeline::Method Pipeline::make_method(VisionMethod name, const VisionSettings& 
     case JointType::butt: m.locator = std::make_unique<ButtLocator>(cfg, width); break;
     case JointType::lap: m.locator = std::make_unique<LapLocator>(cfg, width); break;
     case JointType::fillet: m.locator = std::make_unique<FilletLocator>(cfg, width); break;
+    case JointType::outside_corner: m.locator = std::make_unique<OutsideCornerLocator>(cfg, width); break;
   }
   return m;
 }

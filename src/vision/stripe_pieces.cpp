@@ -46,6 +46,22 @@ double piece_end(const common::ImageView& f, const Line2& line, int from_col, in
   return c;
 }
 
+// From index `from` outwards (dir -1: towards lower indices), the first centre that
+// starts a run of kInnerRun centres on `line`, within [lo, hi]: where a piece really
+// ends when the centres next to the break lie on something else (a lit gap bottom).
+constexpr int kInnerRun = 3;
+int inner_end(const Polyline& m, const Line2& line, int from, int dir, int lo, int hi, double tol) noexcept {
+  auto on = [&](int i) { return std::abs(line.distance({m.u[uz(i)], m.v[uz(i)]})) <= tol; };
+  for (int i = from; i >= lo && i <= hi; i += dir) {
+    const int last = i + dir * (kInnerRun - 1);
+    if (last < lo || last > hi) break;
+    bool run = true;
+    for (int k = 0; k < kInnerRun && run; ++k) run = on(i + dir * k);
+    if (run) return i;
+  }
+  return from;
+}
+
 }  // namespace
 
 bool find_break(const Polyline& measured, const FeatureSettings& config, double min_jump_px, int& left_end,
@@ -88,7 +104,14 @@ bool PieceFitter::fit(const LocatorInput& in, int left_end, int right_start, boo
     if (!l) return no_features(out, "a stripe piece beside the break cannot be fitted");
     lines[s] = *l;
   }
-  const double ul = u[uz(left_end)], ur = u[uz(right_start)];
+  int le = left_end, rs = right_start;
+  if (!step_only) {
+    const double tol = 2 * cfg_.ransac_inlier_px;
+    const int n = static_cast<int>(in.measured.size);
+    le = inner_end(in.measured, lines[0], le, -1, 0, rs - 1, tol);
+    rs = inner_end(in.measured, lines[1], rs, +1, le + 1, n - 1, tol);
+  }
+  const double ul = u[uz(le)], ur = u[uz(rs)];
   pieces.ends[0] =
       on_line(lines[0], step_only ? ul : piece_end(in.frame, lines[0], static_cast<int>(ul), +1, in.background));
   pieces.ends[1] =

@@ -42,10 +42,10 @@ const Case kCases[] = {
     {"test102_1", JointType::v_groove, Expect::at, FeatureName::root, 820, kTol},           // rounded V: scanned root
     {"test102_blob83b3078", JointType::v_groove, Expect::refuse, FeatureName::root, 0, 0},  // no crisp joint
     {"test103", JointType::butt, Expect::refuse, FeatureName::root, 0, 0},
-    {"test104", JointType::fillet, Expect::at, FeatureName::root, 910, kTol},
+    {"test104", JointType::outside_corner, Expect::at, FeatureName::root, 910, kTol},  // convex: README
     {"test104_blob0fe22c8", JointType::fillet, Expect::at, FeatureName::root, 1121, kTol},
     {"test105", JointType::lap, Expect::at, FeatureName::edge, 451, kTol},
-    {"test105_2", JointType::fillet, Expect::at, FeatureName::root, 896, kTol},
+    {"test105_2", JointType::outside_corner, Expect::at, FeatureName::root, 896, kTol},  // convex: README
     {"test105_3", JointType::lap, Expect::at, FeatureName::edge, 416, kTol},
     {"test105_4", JointType::fillet, Expect::at, FeatureName::root, 276, kTol},
     {"test105_5", JointType::fillet, Expect::at, FeatureName::root, 605, kTol},

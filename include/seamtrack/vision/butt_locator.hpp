@@ -1,8 +1,14 @@
 // Butt joint: the widest hole in the stripe is the gap (a jump without a hole is a
-// step, not a gap). The edges are where the pieces beside it end; the seam point is
-// the edges' 3-D midpoint, projected.
+// step, not a gap). The plates' pieces beside it are fitted; each ends where its
+// brightness along its line falls to half (an open gap is dark; a lit bottom, a backing
+// seen through the gap, lies beyond both plates' lines and is passed over). Where a
+// faint stripe still runs along the plates' line through the hole, the seam is closed
+// (a dark line, gap 0) and both edges are at the line's centre. The seam point is the
+// edges' 3-D midpoint, projected. Refused: a stripe that rises between the plates or
+// steps back to the other plate's surface beyond one (a raised block).
 #pragma once
 
+#include "seamtrack/vision/joint_checks.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/settings.hpp"
 #include "seamtrack/vision/stripe_pieces.hpp"
@@ -15,8 +21,12 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
+  bool rises_between(const LocatorInput& in, const StripePieces& p) const noexcept;
+  bool lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept;
+
   FeatureSettings cfg_;
   PieceFitter pieces_;
+  SurfaceCheck surfaces_;
 };
 
 }  // namespace seamtrack::vision

@@ -1,10 +1,10 @@
-// Fillet joint: the root is the turning point best explained by two straight plates
-// (two_line_score at least kMinTwoLineScore; nearest desired_uv when set), not the
-// strongest second difference (a step to another surface, a glint), refined to the
-// plates' intersection.
+// Fillet / T-joint: a concave corner between two straight plates (corner_joint.hpp),
+// included angle 30-165 degrees in 3-D (a plausibility bound around the catalogue's
+// 60-135: through an uncalibrated sensor the angle is nominal); the root is the plates'
+// lines' intersection, with a gap too (the web face's line on the flange).
 #pragma once
 
-#include "seamtrack/vision/corner_fit.hpp"
+#include "seamtrack/vision/corner_joint.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/settings.hpp"
 
@@ -16,8 +16,7 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
-  FeatureSettings cfg_;
-  CornerRefiner refiner_;
+  CornerJoint corner_;
 };
 
 }  // namespace seamtrack::vision

@@ -15,8 +15,9 @@ namespace seamtrack::vision {
 void measure_groove(const geometry::SensorModel& sensor, const geometry::Vec2& left, const geometry::Vec2& right,
                     const Line2& left_plate, const Polyline& measured, FrameResult& out) noexcept;
 
-// A step (lap): the root's distance from left_plate's 3-D line.
-void measure_step(const geometry::SensorModel& sensor, const geometry::Vec2& edge, const geometry::Vec2& root,
-                  const Line2& left_plate, FrameResult& out) noexcept;
+// A step (lap): mismatch = the root's distance from the upper plate's 3-D line (the
+// step height, positive whichever side the upper plate is on); no gap, no area.
+void measure_step(const geometry::SensorModel& sensor, const geometry::Vec2& root, const Line2& upper_plate,
+                  FrameResult& out) noexcept;
 
 }  // namespace seamtrack::vision

@@ -1,10 +1,15 @@
-// Lap joint, in the order tried: a break in the stripe (the step face unseen: the
-// nearer piece is the upper plate, its end the edge, the root inferred square under
-// it on the lower plate); the pair of opposite turning points (the face seen); a
-// small step between nearly parallel lines (a thin sheet).
+// Lap joint: two parallel surfaces one step apart, the upper plate on either side. The
+// step is found, in the order tried, as a break in the stripe (a hole or a jump: the
+// step face unseen), a pair of opposite turning points (the face seen) or a small step
+// between nearly parallel lines (a thin sheet). The upper plate is the piece on the
+// camera's side of the other; its edge ends the upper piece. The root, the inner
+// corner: the face's line on the lower plate where the face is seen, else the edge's
+// foot on the lower plate (a square edge). Refused: a stripe that steps back to the
+// lower surface beyond the upper piece (a raised block has two steps), a root off the
+// stripe.
 #pragma once
 
-#include "seamtrack/vision/corner_fit.hpp"
+#include "seamtrack/vision/joint_checks.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/settings.hpp"
 #include "seamtrack/vision/stripe_pieces.hpp"
@@ -17,14 +22,15 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
-  bool from_pieces(const LocatorInput& in, int left_end, int right_start, bool step_only, FrameResult& out) noexcept;
-  bool from_small_step(const LocatorInput& in, const char* why, FrameResult& out) noexcept;
+  bool find_face(const CornerCandidates& cs, const Polyline& measured, int& left_end, int& right_start) const noexcept;
   bool find_step(const Polyline& measured, int& left_end, int& right_start) const noexcept;
+  bool read(const LocatorInput& in, int left_end, int right_start, bool step_only, FrameResult& out) noexcept;
+  bool face_line(const Polyline& measured, const StripePieces& p, Line2& face) const noexcept;
 
   FeatureSettings cfg_;
   double min_jump_px_;  // a jump without a hole that find_break takes as the break
   PieceFitter pieces_;
-  CornerRefiner refiner_;
+  SurfaceCheck surfaces_;
 };
 
 }  // namespace seamtrack::vision

@@ -10,7 +10,7 @@
 namespace seamtrack::vision {
 
 enum class VisionMethod { second_difference, geometric_centre, automatic };
-enum class JointType { v_groove, butt, lap, fillet, multi_pass };
+enum class JointType { v_groove, butt, lap, fillet, multi_pass, outside_corner };
 // How the sub-pixel centre of a column's main peak is taken (docs/vision.md).
 enum class StripeCentre { centroid, crossings };
 
@@ -31,6 +31,7 @@ constexpr std::string_view to_string(JointType j) noexcept {
     case JointType::lap: return "lap";
     case JointType::fillet: return "fillet";
     case JointType::multi_pass: return "multi-pass";
+    case JointType::outside_corner: return "outside-corner";
   }
   return "?";
 }
@@ -50,7 +51,8 @@ constexpr std::optional<VisionMethod> parse_vision_method(std::string_view name)
 }
 
 constexpr std::optional<JointType> parse_joint_type(std::string_view name) noexcept {
-  for (auto j : {JointType::v_groove, JointType::butt, JointType::lap, JointType::fillet, JointType::multi_pass})
+  for (auto j : {JointType::v_groove, JointType::butt, JointType::lap, JointType::fillet, JointType::multi_pass,
+                 JointType::outside_corner})
     if (to_string(j) == name) return j;
   return std::nullopt;
 }
