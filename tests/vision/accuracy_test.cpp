@@ -11,6 +11,7 @@
 
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/pipeline.hpp"
+#include "ground_truth_checks.hpp"
 #include "sim_frames.hpp"
 
 using namespace seamtrack;
@@ -26,20 +27,6 @@ struct Stats {
   double rms() const { return n ? std::sqrt(sum2 / n) : NAN; }
   double rms_mm() const { return n ? std::sqrt(sum2_mm / n) : NAN; }
 };
-
-// Is the stripe lit over the joint? Dirt (reflectance 0.1) can darken it there: the
-// brightest ground-truth stripe within 4 columns of each lit feature must reach 40.
-bool lit_over_joint(const sim::GroundTruth& gt) {
-  for (const auto& fp : gt.features) {
-    if (!fp.defined || !fp.on_stripe) continue;
-    float best = 0;
-    for (int u = static_cast<int>(fp.pixel.x()) - 4; u <= static_cast<int>(fp.pixel.x()) + 4; ++u)
-      if (u >= 0 && u < static_cast<int>(gt.centre_intensity.size()))
-        best = std::max(best, gt.centre_intensity[static_cast<std::size_t>(u)]);
-    if (best < 40) return false;
-  }
-  return true;
-}
 
 Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int frames,
                 vision::VisionMethod method = vision::VisionMethod::automatic,
@@ -65,7 +52,7 @@ Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int
     const auto& sp = gt.seam_point;
     // The seam point itself may be unlit (a gap, a hidden corner, the centre foot): the frame counts as
     // "stripe visible" when the renderer drew the stripe over the joint.
-    const bool visible = sp.defined && sp.in_image && lit_over_joint(gt);
+    const bool visible = test::seam_visible(gt);
     if (!visible) {
       s.false_features += r.ok();
       continue;

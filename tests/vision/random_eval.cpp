@@ -1,0 +1,284 @@
+#include "random_eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "ground_truth_checks.hpp"
+#include "seamtrack/sim/random_scene.hpp"
+#include "seamtrack/sim/renderer.hpp"
+#include "seamtrack/vision/pipeline.hpp"
+
+namespace seamtrack::test {
+
+namespace {
+
+constexpr double kReportPx = 1.0;  // verbose: frames whose seam is further off
+
+// The extractor's family for a simulated joint (none for the negatives).
+std::optional<vision::JointType> vision_joint(sim::JointType j) {
+  switch (j) {
+    case sim::JointType::v_groove:
+    case sim::JointType::u_groove: return vision::JointType::v_groove;
+    case sim::JointType::bevel: return vision::JointType::bevel;
+    case sim::JointType::butt: return vision::JointType::butt;
+    case sim::JointType::lap: return vision::JointType::lap;
+    case sim::JointType::fillet: return vision::JointType::fillet;
+    case sim::JointType::outside_corner: return vision::JointType::outside_corner;
+    case sim::JointType::multi_pass: return vision::JointType::multi_pass;
+    case sim::JointType::flat:
+    case sim::JointType::step: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+constexpr vision::JointType kFamilies[] = {
+    vision::JointType::v_groove, vision::JointType::bevel,          vision::JointType::butt,
+    vision::JointType::lap,      vision::JointType::fillet,         vision::JointType::outside_corner,
+    vision::JointType::multi_pass};
+
+constexpr sim::JointType kCatalogue[] = {sim::JointType::v_groove, sim::JointType::u_groove, sim::JointType::bevel,
+                                         sim::JointType::butt,     sim::JointType::lap,      sim::JointType::fillet,
+                                         sim::JointType::outside_corner, sim::JointType::multi_pass,
+                                         sim::JointType::flat,     sim::JointType::step};
+
+// The extractor as a user runs it on independent stills with a calibrated sensor: the
+// stripe's skew measured (docs/calibration.md, step 3b) and, when skewed, the crossings
+// centre with Steger kept to steep columns (docs/vision.md).
+vision::VisionSettings settings_for(vision::JointType joint, const sim::Scene& scene) {
+  constexpr double kSteepOnly = 1.0, kNeverWide = 100;
+  vision::VisionSettings vc;
+  vc.joint = joint;
+  vc.roi.enabled = false;
+  vc.gating.enabled = false;
+  if (scene.optics.skew != 1.0) {
+    vc.stripe.centre = vision::StripeCentre::crossings;
+    vc.stripe.skew = scene.optics.skew;
+    vc.stripe.steger_wide_px = kNeverWide;
+    vc.stripe.steger_steep_slope = kSteepOnly;
+  }
+  return vc;
+}
+
+double rel(double measured, double truth) { return (measured - truth) / truth; }
+
+struct Frame {
+  cv::Mat image;
+  sim::GroundTruth truth;
+};
+
+// Renders the scene's single frame.
+bool render(const sim::Scene& scene, Frame& f) {
+  sim::Renderer renderer(scene);
+  f.truth = renderer.make_ground_truth();
+  f.image.create(renderer.height(), renderer.width(), CV_8UC1);
+  const common::MutableImageView view{f.image.data, f.image.cols, f.image.rows, std::ptrdiff_t(f.image.step)};
+  return renderer.render_frame(0, view, f.truth) == sim::RenderStatus::ok;
+}
+
+// One frame through one extractor, scored into s.
+void score(const Frame& f, const vision::FrameResult& r, Score& s, EvalReport& report, bool verbose,
+           const std::string& label) {
+  ++s.frames;
+  const auto& sp = f.truth.seam_point;
+  if (!seam_visible(f.truth)) {
+    s.false_ok += r.ok();
+    return;
+  }
+  ++s.visible;
+  if (!r.ok()) {
+    if (verbose) std::printf("  %s: %s: %s\n", label.c_str(), std::string(to_string(r.status)).c_str(), r.reason);
+    return;
+  }
+  ++s.detected;
+  const double e = (r.seam.uv - sp.pixel).norm();
+  if (verbose && e > kReportPx)
+    std::printf("  %s: seam (%.1f, %.1f) truth (%.1f, %.1f): %.2f px\n", label.c_str(), r.seam.uv.x(), r.seam.uv.y(),
+                sp.pixel.x(), sp.pixel.y(), e);
+  s.error_px.push_back(e);
+  s.within_1px += e <= 1.0;
+  s.sum2_mm += (r.seam.xyz - sp.camera).squaredNorm();
+  const int decile = std::clamp(int(r.seam.confidence * 10), 0, 9);
+  auto& c = report.confidence[decile];
+  ++c.first;
+  c.second += e <= 1.0;
+  auto measure = [&](double truth, double got, double& sum2, int& n, bool relative) {
+    if (!std::isfinite(truth)) return;
+    if (!std::isfinite(got)) {
+      ++s.missing_measure;
+      return;
+    }
+    const double d = relative ? rel(got, truth) : got - truth;
+    sum2 += d * d;
+    ++n;
+  };
+  measure(f.truth.gap_mm, r.gap_mm, s.sum2_gap, s.n_gap, false);
+  measure(f.truth.mismatch_mm, r.mismatch_mm, s.sum2_mismatch, s.n_mismatch, false);
+  if (f.truth.area_mm2 > 0) measure(f.truth.area_mm2, r.area_mm2, s.sum2_area_rel, s.n_area, true);
+}
+
+std::string bin(double x, std::initializer_list<double> edges, const char* unit) {
+  char b[48];
+  double lo = 0;
+  for (double hi : edges) {
+    if (x < hi) {
+      std::snprintf(b, sizeof b, "%g-%g %s", lo, hi, unit);
+      return b;
+    }
+    lo = hi;
+  }
+  std::snprintf(b, sizeof b, ">= %g %s", lo, unit);
+  return b;
+}
+
+}  // namespace
+
+std::optional<sim::JointType> sim_joint_named(std::string_view name) {
+  for (const auto j : kCatalogue)
+    if (sim::to_string(j) == name) return j;
+  return std::nullopt;
+}
+
+void Score::add(const Score& o) {
+  frames += o.frames, visible += o.visible, detected += o.detected, within_1px += o.within_1px;
+  false_ok += o.false_ok;
+  error_px.insert(error_px.end(), o.error_px.begin(), o.error_px.end());
+  sum2_mm += o.sum2_mm;
+  sum2_gap += o.sum2_gap, sum2_mismatch += o.sum2_mismatch, sum2_area_rel += o.sum2_area_rel;
+  n_gap += o.n_gap, n_mismatch += o.n_mismatch, n_area += o.n_area, missing_measure += o.missing_measure;
+}
+
+double Score::rms_px() const {
+  double s2 = 0;
+  for (double e : error_px) s2 += e * e;
+  return error_px.empty() ? NAN : std::sqrt(s2 / double(error_px.size()));
+}
+
+double Score::p95_px() const {
+  if (error_px.empty()) return NAN;
+  std::vector<double> e = error_px;
+  const auto k = std::size_t(0.95 * double(e.size() - 1));
+  std::nth_element(e.begin(), e.begin() + std::ptrdiff_t(k), e.end());
+  return e[k];
+}
+
+double Score::max_px() const {
+  return error_px.empty() ? NAN : *std::max_element(error_px.begin(), error_px.end());
+}
+
+double Score::rms_mm() const { return error_px.empty() ? NAN : std::sqrt(sum2_mm / double(error_px.size())); }
+
+EvalReport evaluate(const EvalOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EvalReport report;
+  report.set_seed = o.set_seed;
+  report.per_family = o.per_family;
+  std::vector<sim::JointType> joints = o.joints;
+  if (joints.empty()) joints.assign(std::begin(kCatalogue), std::end(kCatalogue));
+  Frame f;
+  std::uint64_t index = 0;
+  for (const sim::JointType j : joints) {
+    for (const bool disturbed : {false, true}) {
+      if ((disturbed && !o.disturbed) || (!disturbed && !o.clean)) continue;
+      const std::string condition = disturbed ? "disturbed" : "clean";
+      for (int k = 0; k < o.per_family; ++k, ++index) {
+        sim::RandomSceneOptions ro;
+        ro.joint = j;
+        ro.disturbances = disturbed;
+        const sim::RandomScene rs = sim::random_scene(o.set_seed, index, ro);
+        if (!render(rs.scene, f)) continue;
+        const std::string label = std::string(sim::to_string(j)) + " " + condition + " #" + std::to_string(index);
+        const auto family = vision_joint(j);
+        if (!family) {
+          for (const auto v : kFamilies) {
+            vision::Pipeline p(settings_for(v, rs.scene), rs.scene.sensor);
+            auto r = p.make_result();
+            p.process(f.image, r);
+            Score& s = report.negatives[std::string(vision::to_string(v))];
+            ++s.frames;
+            s.false_ok += r.ok();
+            if (o.verbose && r.ok())
+              std::printf("  %s read as %s at (%.1f, %.1f)\n", label.c_str(), std::string(to_string(v)).c_str(),
+                          r.seam.uv.x(), r.seam.uv.y());
+          }
+          continue;
+        }
+        vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
+        auto r = p.make_result();
+        p.process(f.image, r);
+        Score one;
+        score(f, r, one, report, o.verbose, label);
+        report.by_joint[{std::string(sim::to_string(j)), condition}].add(one);
+        if (disturbed) {
+          report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
+          report.by_tilt[bin(std::abs(rs.draw.tilt_deg), {5, 10, 15.01}, "deg")].add(one);
+          report.by_arc[rs.draw.arc_intensity <= 0 ? std::string("no arc")
+                                                   : bin(rs.draw.arc_intensity, {300, 600, 1e9}, "grey")]
+              .add(one);
+        }
+      }
+    }
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+namespace {
+
+void header(std::FILE* out, const char* first) {
+  std::fprintf(out,
+               "| %s | frames | visible | detected | ok within 1 px | RMS px | p95 px | max px | RMS mm | false ok |\n"
+               "|---|---|---|---|---|---|---|---|---|---|\n",
+               first);
+}
+
+void row(std::FILE* out, const std::string& label, const Score& s) {
+  std::fprintf(out, "| %s | %d | %d | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.4f | %d |\n", label.c_str(), s.frames,
+               s.visible, 100 * s.detection(), 100 * s.ok_within_1px(), s.rms_px(), s.p95_px(), s.max_px(),
+               s.rms_mm(), s.false_ok);
+}
+
+double rms(double sum2, int n) { return n ? std::sqrt(sum2 / n) : NAN; }
+
+}  // namespace
+
+void print_markdown(const EvalReport& rep, std::FILE* out) {
+  std::fprintf(out, "Set seed %llu, %d scenes per joint and condition, %.0f s.\n\n",
+               static_cast<unsigned long long>(rep.set_seed), rep.per_family, rep.seconds);
+  header(out, "joint, condition");
+  Score all;
+  for (const auto& [key, s] : rep.by_joint) {
+    row(out, key.first + ", " + key.second, s);
+    all.add(s);
+  }
+  row(out, "all", all);
+  std::fprintf(out,
+               "\n| joint, condition | gap RMS mm (n) | mismatch RMS mm (n) | area RMS %% (n) | ok without a "
+               "measurement |\n|---|---|---|---|---|\n");
+  for (const auto& [key, s] : rep.by_joint)
+    std::fprintf(out, "| %s, %s | %.3f (%d) | %.3f (%d) | %.1f (%d) | %d |\n", key.first.c_str(), key.second.c_str(),
+                 rms(s.sum2_gap, s.n_gap), s.n_gap, rms(s.sum2_mismatch, s.n_mismatch), s.n_mismatch,
+                 100 * rms(s.sum2_area_rel, s.n_area), s.n_area, s.missing_measure);
+  std::fprintf(out, "\nDisturbed scenes by stripe FWHM:\n\n");
+  header(out, "FWHM");
+  for (const auto& [k, s] : rep.by_fwhm) row(out, k, s);
+  std::fprintf(out, "\nDisturbed scenes by tilt (|tilt|):\n\n");
+  header(out, "tilt");
+  for (const auto& [k, s] : rep.by_tilt) row(out, k, s);
+  std::fprintf(out, "\nDisturbed scenes by arc intensity:\n\n");
+  header(out, "arc");
+  for (const auto& [k, s] : rep.by_arc) row(out, k, s);
+  std::fprintf(out, "\nScenes without a joint (flat plate, raised block), each family tried:\n\n"
+                    "| family tried | frames | ok (wrong) |\n|---|---|---|\n");
+  for (const auto& [k, s] : rep.negatives) std::fprintf(out, "| %s | %d | %d |\n", k.c_str(), s.frames, s.false_ok);
+  std::fprintf(out, "\nSeam confidence against error (ok frames with a visible seam):\n\n"
+                    "| confidence | ok frames | within 1 px |\n|---|---|---|\n");
+  for (const auto& [d, c] : rep.confidence)
+    std::fprintf(out, "| %.1f-%.1f | %d | %.1f %% |\n", d / 10.0, (d + 1) / 10.0, c.first,
+                 c.first ? 100.0 * c.second / c.first : 0.0);
+}
+
+}  // namespace seamtrack::test

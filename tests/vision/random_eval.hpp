@@ -1,0 +1,74 @@
+// The vision extractor on random simulator scenes (sim::random_scene): one still per
+// scene, scored against the exact ground truth. Writes the tables of
+// docs/results/vision-accuracy.md ("Random scenes"); a small N runs as a test.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seamtrack/sim/scene.hpp"
+
+namespace seamtrack::test {
+
+// The evaluation set: no threshold is tuned on it (docs/vision.md, "Tuning and evaluation").
+inline constexpr std::uint64_t kEvaluationSeed = 7700;
+// The tuning set.
+inline constexpr std::uint64_t kTuningSeed = 1;
+
+struct EvalOptions {
+  std::uint64_t set_seed = kEvaluationSeed;
+  int per_family = 2000;              // scenes per family and condition
+  std::vector<sim::JointType> joints;  // empty: the whole catalogue and the negatives
+  bool clean = true, disturbed = true;
+  bool verbose = false;  // one line per frame that misses
+};
+
+// Scores of one group of frames.
+struct Score {
+  int frames = 0;
+  int visible = 0;   // the seam is in the image and the stripe lit over the joint
+  int detected = 0;  // visible and ok
+  int within_1px = 0;
+  int false_ok = 0;  // ok on a frame with no visible seam (or no joint)
+  std::vector<double> error_px;
+  double sum2_mm = 0;
+  // Measurements on ok frames where the truth defines them: sums of squared errors.
+  double sum2_gap = 0, sum2_mismatch = 0, sum2_area_rel = 0;
+  int n_gap = 0, n_mismatch = 0, n_area = 0;
+  int missing_measure = 0;  // ok, the truth defines it, the extractor gave none
+
+  void add(const Score& o);
+  double detection() const { return visible ? double(detected) / visible : 0; }
+  double ok_within_1px() const { return detected ? double(within_1px) / detected : 0; }
+  double rms_px() const;
+  double p95_px() const;
+  double max_px() const;
+  double rms_mm() const;
+};
+
+struct EvalReport {
+  std::uint64_t set_seed = 0;
+  int per_family = 0;
+  // Keyed by "<sim joint>" and condition ("clean" / "disturbed").
+  std::map<std::pair<std::string, std::string>, Score> by_joint;
+  // Disturbed positive scenes binned by the drawn value.
+  std::map<std::string, Score> by_fwhm, by_tilt, by_arc;
+  // Negatives (no joint): ok count per vision family tried.
+  std::map<std::string, Score> negatives;
+  // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
+  std::map<int, std::pair<int, int>> confidence;
+  double seconds = 0;
+};
+
+// A simulated joint type by its scene spelling ("v_groove", ...).
+std::optional<sim::JointType> sim_joint_named(std::string_view name);
+
+EvalReport evaluate(const EvalOptions& options);
+void print_markdown(const EvalReport& report, std::FILE* out);
+
+}  // namespace seamtrack::test
