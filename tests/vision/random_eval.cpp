@@ -18,32 +18,19 @@ namespace {
 
 constexpr double kReportPx = 1.0;  // verbose: frames whose seam is further off
 
-// The extractor's family for a simulated joint (none for the negatives).
-std::optional<vision::JointType> vision_joint(sim::JointType j) {
-  switch (j) {
-    case sim::JointType::v_groove:
-    case sim::JointType::u_groove: return vision::JointType::v_groove;
-    case sim::JointType::bevel: return vision::JointType::bevel;
-    case sim::JointType::butt: return vision::JointType::butt;
-    case sim::JointType::lap: return vision::JointType::lap;
-    case sim::JointType::fillet: return vision::JointType::fillet;
-    case sim::JointType::outside_corner: return vision::JointType::outside_corner;
-    case sim::JointType::multi_pass: return vision::JointType::multi_pass;
-    case sim::JointType::flat:
-    case sim::JointType::step: return std::nullopt;
-  }
-  return std::nullopt;
+bool is_negative(sim::JointType j) { return sim::family(j) == "none"; }
+
+// The extractor's family for a simulated joint (none for the negatives, or where the
+// extractor has no such family).
+std::optional<vision::JointType> vision_joint(sim::JointType j) { return vision::parse_joint_type(sim::family(j)); }
+
+// Every family the extractor reads, for the negatives.
+std::vector<vision::JointType> extractor_families() {
+  std::vector<vision::JointType> v;
+  for (const auto j : sim::kJointTypes)
+    if (const auto f = vision_joint(j); f && std::find(v.begin(), v.end(), *f) == v.end()) v.push_back(*f);
+  return v;
 }
-
-constexpr vision::JointType kFamilies[] = {
-    vision::JointType::v_groove, vision::JointType::bevel,          vision::JointType::butt,
-    vision::JointType::lap,      vision::JointType::fillet,         vision::JointType::outside_corner,
-    vision::JointType::multi_pass};
-
-constexpr sim::JointType kCatalogue[] = {sim::JointType::v_groove, sim::JointType::u_groove, sim::JointType::bevel,
-                                         sim::JointType::butt,     sim::JointType::lap,      sim::JointType::fillet,
-                                         sim::JointType::outside_corner, sim::JointType::multi_pass,
-                                         sim::JointType::flat,     sim::JointType::step};
 
 // The extractor as a user runs it on independent stills with a calibrated sensor: the
 // stripe's skew measured (docs/calibration.md, step 3b) and, when skewed, the crossings
@@ -137,7 +124,7 @@ std::string bin(double x, std::initializer_list<double> edges, const char* unit)
 }  // namespace
 
 std::optional<sim::JointType> sim_joint_named(std::string_view name) {
-  for (const auto j : kCatalogue)
+  for (const auto j : sim::kJointTypes)
     if (sim::to_string(j) == name) return j;
   return std::nullopt;
 }
@@ -177,7 +164,8 @@ EvalReport evaluate(const EvalOptions& o) {
   report.set_seed = o.set_seed;
   report.per_family = o.per_family;
   std::vector<sim::JointType> joints = o.joints;
-  if (joints.empty()) joints.assign(std::begin(kCatalogue), std::end(kCatalogue));
+  if (joints.empty()) joints.assign(std::begin(sim::kJointTypes), std::end(sim::kJointTypes));
+  const auto families = extractor_families();
   Frame f;
   std::uint64_t index = 0;
   for (const sim::JointType j : joints) {
@@ -192,8 +180,8 @@ EvalReport evaluate(const EvalOptions& o) {
         if (!render(rs.scene, f)) continue;
         const std::string label = std::string(sim::to_string(j)) + " " + condition + " #" + std::to_string(index);
         const auto family = vision_joint(j);
-        if (!family) {
-          for (const auto v : kFamilies) {
+        if (is_negative(j)) {
+          for (const auto v : families) {
             vision::Pipeline p(settings_for(v, rs.scene), rs.scene.sensor);
             auto r = p.make_result();
             p.process(f.image, r);
@@ -204,6 +192,10 @@ EvalReport evaluate(const EvalOptions& o) {
               std::printf("  %s read as %s at (%.1f, %.1f)\n", label.c_str(), std::string(to_string(v)).c_str(),
                           r.seam.uv.x(), r.seam.uv.y());
           }
+          continue;
+        }
+        if (!family) {
+          ++report.unsupported[std::string(sim::to_string(j))];
           continue;
         }
         vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
@@ -274,6 +266,7 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
   std::fprintf(out, "\nScenes without a joint (flat plate, raised block), each family tried:\n\n"
                     "| family tried | frames | ok (wrong) |\n|---|---|---|\n");
   for (const auto& [k, s] : rep.negatives) std::fprintf(out, "| %s | %d | %d |\n", k.c_str(), s.frames, s.false_ok);
+  for (const auto& [k, n] : rep.unsupported) std::fprintf(out, "\n%d scenes of %s: no such family in the extractor\n", n, k.c_str());
   std::fprintf(out, "\nSeam confidence against error (ok frames with a visible seam):\n\n"
                     "| confidence | ok frames | within 1 px |\n|---|---|---|\n");
   for (const auto& [d, c] : rep.confidence)

@@ -60,6 +60,8 @@ struct EvalReport {
   std::map<std::string, Score> by_fwhm, by_tilt, by_arc;
   // Negatives (no joint): ok count per vision family tried.
   std::map<std::string, Score> negatives;
+  // Scenes of a family the extractor does not read.
+  std::map<std::string, int> unsupported;
   // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
   std::map<int, std::pair<int, int>> confidence;
   double seconds = 0;

@@ -30,6 +30,7 @@ TEST(RandomScenes, NoJointIsNeverOk) {
 
 TEST(RandomScenes, EveryJointIsFoundOrRefused) {
   test::print_markdown(report(), stdout);
+  EXPECT_TRUE(report().unsupported.empty()) << "a simulated family the extractor does not read";
   for (const auto& [key, s] : report().by_joint) {
     const std::string what = key.first + ", " + key.second;
     ASSERT_GT(s.visible, 0) << what;
