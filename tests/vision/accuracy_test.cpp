@@ -9,9 +9,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "ground_truth_checks.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/pipeline.hpp"
-#include "ground_truth_checks.hpp"
 #include "sim_frames.hpp"
 
 using namespace seamtrack;

@@ -152,9 +152,7 @@ double Score::p95_px() const {
   return e[k];
 }
 
-double Score::max_px() const {
-  return error_px.empty() ? NAN : *std::max_element(error_px.begin(), error_px.end());
-}
+double Score::max_px() const { return error_px.empty() ? NAN : *std::max_element(error_px.begin(), error_px.end()); }
 
 double Score::rms_mm() const { return error_px.empty() ? NAN : std::sqrt(sum2_mm / double(error_px.size())); }
 
@@ -176,7 +174,7 @@ EvalReport evaluate(const EvalOptions& o) {
         sim::RandomSceneOptions ro;
         ro.joint = j;
         ro.disturbances = disturbed;
-        const sim::RandomScene rs = sim::random_scene(o.set_seed, index, ro);
+        const sim::RandomScene rs = sim::draw_random_scene(o.set_seed, index, ro);
         if (!render(rs.scene, f)) continue;
         const std::string label = std::string(sim::to_string(j)) + " " + condition + " #" + std::to_string(index);
         const auto family = vision_joint(j);
@@ -207,8 +205,9 @@ EvalReport evaluate(const EvalOptions& o) {
         if (disturbed) {
           report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
           report.by_tilt[bin(std::abs(rs.draw.tilt_deg), {5, 10, 15.01}, "deg")].add(one);
-          report.by_arc[rs.draw.arc_intensity <= 0 ? std::string("no arc")
-                                                   : bin(rs.draw.arc_intensity, {300, 600, 1e9}, "grey")]
+          report
+              .by_arc[rs.draw.arc_intensity <= 0 ? std::string("no arc")
+                                                 : bin(rs.draw.arc_intensity, {300, 600, 1e9}, "grey")]
               .add(one);
         }
       }
@@ -229,8 +228,8 @@ void header(std::FILE* out, const char* first) {
 
 void row(std::FILE* out, const std::string& label, const Score& s) {
   std::fprintf(out, "| %s | %d | %d | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.4f | %d |\n", label.c_str(), s.frames,
-               s.visible, 100 * s.detection(), 100 * s.ok_within_1px(), s.rms_px(), s.p95_px(), s.max_px(),
-               s.rms_mm(), s.false_ok);
+               s.visible, 100 * s.detection(), 100 * s.ok_within_1px(), s.rms_px(), s.p95_px(), s.max_px(), s.rms_mm(),
+               s.false_ok);
 }
 
 double rms(double sum2, int n) { return n ? std::sqrt(sum2 / n) : NAN; }
@@ -263,12 +262,15 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
   std::fprintf(out, "\nDisturbed scenes by arc intensity:\n\n");
   header(out, "arc");
   for (const auto& [k, s] : rep.by_arc) row(out, k, s);
-  std::fprintf(out, "\nScenes without a joint (flat plate, raised block), each family tried:\n\n"
-                    "| family tried | frames | ok (wrong) |\n|---|---|---|\n");
+  std::fprintf(out,
+               "\nScenes without a joint (flat plate, raised block), each family tried:\n\n"
+               "| family tried | frames | ok (wrong) |\n|---|---|---|\n");
   for (const auto& [k, s] : rep.negatives) std::fprintf(out, "| %s | %d | %d |\n", k.c_str(), s.frames, s.false_ok);
-  for (const auto& [k, n] : rep.unsupported) std::fprintf(out, "\n%d scenes of %s: no such family in the extractor\n", n, k.c_str());
-  std::fprintf(out, "\nSeam confidence against error (ok frames with a visible seam):\n\n"
-                    "| confidence | ok frames | within 1 px |\n|---|---|---|\n");
+  for (const auto& [k, n] : rep.unsupported)
+    std::fprintf(out, "\n%d scenes of %s: no such family in the extractor\n", n, k.c_str());
+  std::fprintf(out,
+               "\nSeam confidence against error (ok frames with a visible seam):\n\n"
+               "| confidence | ok frames | within 1 px |\n|---|---|---|\n");
   for (const auto& [d, c] : rep.confidence)
     std::fprintf(out, "| %.1f-%.1f | %d | %.1f %% |\n", d / 10.0, (d + 1) / 10.0, c.first,
                  c.first ? 100.0 * c.second / c.first : 0.0);

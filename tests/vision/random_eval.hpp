@@ -22,7 +22,7 @@ inline constexpr std::uint64_t kTuningSeed = 1;
 
 struct EvalOptions {
   std::uint64_t set_seed = kEvaluationSeed;
-  int per_family = 2000;              // scenes per family and condition
+  int per_family = 2000;               // scenes per family and condition
   std::vector<sim::JointType> joints;  // empty: the whole catalogue and the negatives
   bool clean = true, disturbed = true;
   bool verbose = false;  // one line per frame that misses
