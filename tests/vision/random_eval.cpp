@@ -107,6 +107,22 @@ void score(const Frame& f, const vision::FrameResult& r, Score& s, EvalReport& r
   if (f.truth.area_mm2 > 0) measure(f.truth.area_mm2, r.area_mm2, s.sum2_area_rel, s.n_area, true);
 }
 
+// A frame without a joint (or a stripe) through every family's extractor: none may be ok.
+void negatives(const sim::Scene& scene, const Frame& f, const std::vector<vision::JointType>& families,
+               const std::string& kind, const std::string& label, bool verbose, EvalReport& report) {
+  for (const auto v : families) {
+    vision::Pipeline p(settings_for(v, scene), scene.sensor);
+    auto r = p.make_result();
+    p.process(f.image, r);
+    Score& s = report.negatives[{kind, std::string(vision::to_string(v))}];
+    ++s.frames;
+    s.false_ok += r.ok();
+    if (verbose && r.ok())
+      std::printf("  %s read as %s at (%.1f, %.1f)\n", label.c_str(), std::string(to_string(v)).c_str(), r.seam.uv.x(),
+                  r.seam.uv.y());
+  }
+}
+
 std::string bin(double x, std::initializer_list<double> edges, const char* unit) {
   char b[48];
   double lo = 0;
@@ -179,17 +195,11 @@ EvalReport evaluate(const EvalOptions& o) {
         const std::string label = std::string(sim::to_string(j)) + " " + condition + " #" + std::to_string(index);
         const auto family = vision_joint(j);
         if (is_negative(j)) {
-          for (const auto v : families) {
-            vision::Pipeline p(settings_for(v, rs.scene), rs.scene.sensor);
-            auto r = p.make_result();
-            p.process(f.image, r);
-            Score& s = report.negatives[std::string(vision::to_string(v))];
-            ++s.frames;
-            s.false_ok += r.ok();
-            if (o.verbose && r.ok())
-              std::printf("  %s read as %s at (%.1f, %.1f)\n", label.c_str(), std::string(to_string(v)).c_str(),
-                          r.seam.uv.x(), r.seam.uv.y());
-          }
+          negatives(rs.scene, f, families, "no joint", label, o.verbose, report);
+          // The same scene with the laser off: arc, spatter and reflections only.
+          sim::Scene dark = rs.scene;
+          dark.optics.peak = 0;
+          if (render(dark, f)) negatives(dark, f, families, "no stripe", label + " (laser off)", o.verbose, report);
           continue;
         }
         if (!family) {
@@ -263,9 +273,10 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
   header(out, "arc");
   for (const auto& [k, s] : rep.by_arc) row(out, k, s);
   std::fprintf(out,
-               "\nScenes without a joint (flat plate, raised block), each family tried:\n\n"
-               "| family tried | frames | ok (wrong) |\n|---|---|---|\n");
-  for (const auto& [k, s] : rep.negatives) std::fprintf(out, "| %s | %d | %d |\n", k.c_str(), s.frames, s.false_ok);
+               "\nScenes without a joint (flat plate, raised block) and the same with the laser off, each family "
+               "tried:\n\n| scene | family tried | frames | ok (wrong) |\n|---|---|---|---|\n");
+  for (const auto& [k, s] : rep.negatives)
+    std::fprintf(out, "| %s | %s | %d | %d |\n", k.first.c_str(), k.second.c_str(), s.frames, s.false_ok);
   for (const auto& [k, n] : rep.unsupported)
     std::fprintf(out, "\n%d scenes of %s: no such family in the extractor\n", n, k.c_str());
   std::fprintf(out,

@@ -58,8 +58,8 @@ struct EvalReport {
   std::map<std::pair<std::string, std::string>, Score> by_joint;
   // Disturbed positive scenes binned by the drawn value.
   std::map<std::string, Score> by_fwhm, by_tilt, by_arc;
-  // Negatives (no joint): ok count per vision family tried.
-  std::map<std::string, Score> negatives;
+  // Negatives ("no joint", "no stripe") per vision family tried: only frames and false_ok count.
+  std::map<std::pair<std::string, std::string>, Score> negatives;
   // Scenes of a family the extractor does not read.
   std::map<std::string, int> unsupported;
   // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
