@@ -1,9 +1,11 @@
 #include "random_eval.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <thread>
 
 #include <opencv2/core.hpp>
 
@@ -16,6 +18,8 @@ namespace seamtrack::test {
 
 namespace {
 
+// Scene index = (joint slot, condition) * stride + k: per_family stays below it.
+constexpr std::uint64_t kIndexStride = 1000000;
 constexpr double kReportPx = 1.0;  // verbose: frames whose seam is further off
 
 bool is_negative(sim::JointType j) { return sim::family(j) == "none"; }
@@ -172,57 +176,103 @@ double Score::max_px() const { return error_px.empty() ? NAN : *std::max_element
 
 double Score::rms_mm() const { return error_px.empty() ? NAN : std::sqrt(sum2_mm / double(error_px.size())); }
 
+namespace {
+
+struct Item {
+  sim::JointType joint;
+  bool disturbed;
+  std::uint64_t index;
+};
+
+// One scene: rendered, through its family's extractor (or every family for a negative), scored.
+void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<vision::JointType>& families, Frame& f,
+                    EvalReport& report) {
+  const std::string condition = it.disturbed ? "disturbed" : "clean";
+  sim::RandomSceneOptions ro;
+  ro.joint = it.joint;
+  ro.disturbances = it.disturbed;
+  const sim::RandomScene rs = sim::draw_random_scene(o.set_seed, it.index, ro);
+  if (!render(rs.scene, f)) return;
+  const std::string label = std::string(sim::to_string(it.joint)) + " " + condition + " #" + std::to_string(it.index);
+  if (is_negative(it.joint)) {
+    negatives(rs.scene, f, families, "no joint", label, o.verbose, report);
+    // The same scene with the laser off: arc, spatter and reflections only.
+    sim::Scene dark = rs.scene;
+    dark.optics.peak = 0;
+    if (render(dark, f)) negatives(dark, f, families, "no stripe", label + " (laser off)", o.verbose, report);
+    return;
+  }
+  const auto family = vision_joint(it.joint);
+  if (!family) {
+    ++report.unsupported[std::string(sim::to_string(it.joint))];
+    return;
+  }
+  vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
+  auto r = p.make_result();
+  p.process(f.image, r);
+  Score one;
+  score(f, r, one, report, o.verbose, label);
+  report.by_joint[{std::string(sim::to_string(it.joint)), condition}].add(one);
+  if (!it.disturbed) return;
+  report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
+  report.by_tilt[bin(std::abs(rs.draw.tilt_deg), {5, 10, 15.01}, "deg")].add(one);
+  const std::string arc =
+      rs.draw.arc_intensity <= 0 ? std::string("no arc") : bin(rs.draw.arc_intensity, {300, 600, 1e9}, "grey");
+  report.by_arc[arc].add(one);
+}
+
+template <class Map>
+void add_all(Map& into, const Map& from) {
+  for (const auto& [k, v] : from) into[k].add(v);
+}
+
+}  // namespace
+
+void EvalReport::add(const EvalReport& o) {
+  add_all(by_joint, o.by_joint);
+  add_all(by_fwhm, o.by_fwhm);
+  add_all(by_tilt, o.by_tilt);
+  add_all(by_arc, o.by_arc);
+  add_all(negatives, o.negatives);
+  for (const auto& [k, n] : o.unsupported) unsupported[k] += n;
+  for (const auto& [k, c] : o.confidence) {
+    confidence[k].first += c.first;
+    confidence[k].second += c.second;
+  }
+}
+
 EvalReport evaluate(const EvalOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::vector<sim::JointType> joints = o.joints;
+  if (joints.empty()) joints.assign(std::begin(sim::kJointTypes), std::end(sim::kJointTypes));
+  // Scene indices are fixed by the joint's position in the catalogue, so a subset of
+  // joints evaluates the same scenes as the whole set.
+  std::vector<Item> items;
+  for (const sim::JointType j : joints) {
+    const auto slot = std::uint64_t(std::find(std::begin(sim::kJointTypes), std::end(sim::kJointTypes), j) -
+                                    std::begin(sim::kJointTypes));
+    for (const bool disturbed : {false, true}) {
+      if ((disturbed && !o.disturbed) || (!disturbed && !o.clean)) continue;
+      for (int k = 0; k < o.per_family; ++k)
+        items.push_back({j, disturbed, (slot * 2 + disturbed) * kIndexStride + std::uint64_t(k)});
+    }
+  }
+  const auto families = extractor_families();
+  const int threads = std::max(1, o.threads);
+  std::vector<EvalReport> parts(static_cast<std::size_t>(threads));
+  std::atomic<std::size_t> next{0};
+  auto work = [&](EvalReport& part) {
+    Frame f;
+    for (std::size_t i; (i = next++) < items.size();) evaluate_scene(o, items[i], families, f, part);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(parts[std::size_t(t)]));
+  work(parts[0]);
+  for (auto& t : pool) t.join();
   EvalReport report;
   report.set_seed = o.set_seed;
   report.per_family = o.per_family;
-  std::vector<sim::JointType> joints = o.joints;
-  if (joints.empty()) joints.assign(std::begin(sim::kJointTypes), std::end(sim::kJointTypes));
-  const auto families = extractor_families();
-  Frame f;
-  std::uint64_t index = 0;
-  for (const sim::JointType j : joints) {
-    for (const bool disturbed : {false, true}) {
-      if ((disturbed && !o.disturbed) || (!disturbed && !o.clean)) continue;
-      const std::string condition = disturbed ? "disturbed" : "clean";
-      for (int k = 0; k < o.per_family; ++k, ++index) {
-        sim::RandomSceneOptions ro;
-        ro.joint = j;
-        ro.disturbances = disturbed;
-        const sim::RandomScene rs = sim::draw_random_scene(o.set_seed, index, ro);
-        if (!render(rs.scene, f)) continue;
-        const std::string label = std::string(sim::to_string(j)) + " " + condition + " #" + std::to_string(index);
-        const auto family = vision_joint(j);
-        if (is_negative(j)) {
-          negatives(rs.scene, f, families, "no joint", label, o.verbose, report);
-          // The same scene with the laser off: arc, spatter and reflections only.
-          sim::Scene dark = rs.scene;
-          dark.optics.peak = 0;
-          if (render(dark, f)) negatives(dark, f, families, "no stripe", label + " (laser off)", o.verbose, report);
-          continue;
-        }
-        if (!family) {
-          ++report.unsupported[std::string(sim::to_string(j))];
-          continue;
-        }
-        vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
-        auto r = p.make_result();
-        p.process(f.image, r);
-        Score one;
-        score(f, r, one, report, o.verbose, label);
-        report.by_joint[{std::string(sim::to_string(j)), condition}].add(one);
-        if (disturbed) {
-          report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
-          report.by_tilt[bin(std::abs(rs.draw.tilt_deg), {5, 10, 15.01}, "deg")].add(one);
-          report
-              .by_arc[rs.draw.arc_intensity <= 0 ? std::string("no arc")
-                                                 : bin(rs.draw.arc_intensity, {300, 600, 1e9}, "grey")]
-              .add(one);
-        }
-      }
-    }
-  }
+  for (const auto& part : parts) report.add(part);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

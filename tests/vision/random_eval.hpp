@@ -26,6 +26,7 @@ struct EvalOptions {
   std::vector<sim::JointType> joints;  // empty: the whole catalogue and the negatives
   bool clean = true, disturbed = true;
   bool verbose = false;  // one line per frame that misses
+  int threads = 1;
 };
 
 // Scores of one group of frames.
@@ -65,6 +66,8 @@ struct EvalReport {
   // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
   std::map<int, std::pair<int, int>> confidence;
   double seconds = 0;
+
+  void add(const EvalReport& other);
 };
 
 // A simulated joint type by its scene spelling ("v_groove", ...).

@@ -1,4 +1,4 @@
-// vision_random_eval [--seed S] [--per-family N] [--joint TYPE]... [--clean|--disturbed] [--verbose]:
+// vision_random_eval [--seed S] [--per-family N] [--joint TYPE]... [--threads T] [--clean|--disturbed] [--verbose]:
 // the extractor on N random scenes per simulated joint and condition; prints the
 // markdown tables of docs/results/vision-accuracy.md. Default: the evaluation set.
 // GCC 12 reports a false null dereference inside CLI11's string splitting.
@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("--joint", joints, "simulated joint types (default: all, with the negatives flat and step)");
   app.add_flag("--clean", clean_only, "clean scenes only");
   app.add_flag("--disturbed", disturbed_only, "disturbed scenes only");
+  app.add_option("--threads", o.threads, "worker threads")->check(CLI::Range(1, 64));
   app.add_flag("--verbose", o.verbose, "one line per frame that misses");
   CLI11_PARSE(app, argc, argv);
   for (const auto& name : joints) {
