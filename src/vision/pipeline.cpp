@@ -5,6 +5,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "seamtrack/common/error.hpp"
+#include "seamtrack/vision/bevel_locator.hpp"
 #include "seamtrack/vision/butt_locator.hpp"
 #include "seamtrack/vision/fillet_locator.hpp"
 #include "seamtrack/vision/geometric_centre.hpp"
@@ -41,6 +42,7 @@ Pipeline::Method Pipeline::make_method(VisionMethod name, const VisionSettings& 
     case JointType::lap: m.locator = std::make_unique<LapLocator>(cfg, width); break;
     case JointType::fillet: m.locator = std::make_unique<FilletLocator>(cfg, width); break;
     case JointType::outside_corner: m.locator = std::make_unique<OutsideCornerLocator>(cfg, width); break;
+    case JointType::bevel: m.locator = std::make_unique<BevelLocator>(cfg, width); break;
   }
   return m;
 }
@@ -129,7 +131,7 @@ void Pipeline::run(const common::ImageView& f, const RegionOfInterest* roi, Fram
   out.reason = "";
   out.feature_count = 0;
   out.has_main_line = false;
-  out.gap_mm = out.mismatch_mm = out.area_mm2 = kNaN;
+  out.gap_mm = out.mismatch_mm = out.area_mm2 = out.width_mm = kNaN;
   out.joint = cfg_.joint;
   using Clock = std::chrono::steady_clock;
   auto t = Clock::now();

@@ -40,6 +40,7 @@ std::string to_json_line(const std::string& image, const FrameResult& r) {
   }
   j["features"] = feats;
   j["gap_mm"] = r.ok() ? number_or_null(round_to(r.gap_mm, 1e-4)) : nullptr;
+  j["width_mm"] = r.ok() ? number_or_null(round_to(r.width_mm, 1e-4)) : nullptr;
   j["mismatch_mm"] = r.ok() ? number_or_null(round_to(r.mismatch_mm, 1e-4)) : nullptr;
   j["area_mm2"] = r.ok() ? number_or_null(round_to(r.area_mm2, 1e-4)) : nullptr;
   j["time_us"] = round_to(r.time_us, 0.1);
@@ -55,6 +56,7 @@ std::string error_json_line(const std::string& image, const std::string& error) 
   j["features"] = nlohmann::json::array();
   j["seam"] = nullptr;
   j["gap_mm"] = nullptr;
+  j["width_mm"] = nullptr;
   j["mismatch_mm"] = nullptr;
   j["area_mm2"] = nullptr;
   j["time_us"] = nullptr;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "seamtrack/vision/groove_root.hpp"
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
 
@@ -15,48 +16,103 @@ namespace {
 // A scanned root (no edges found) below this refined confidence is refused (real
 // frames: a rounded V 0.41; a flat-bottomed valley with no crisp joint 0.15).
 constexpr double kMinScannedRootConfidence = 0.25;
-// A single bevel's plate point: within this many RANSAC inlier widths of the plate line.
-constexpr double kOnPlateInliers = 3.0;
+// Plausible V, Y and U grooves: 0.5-50 mm deep; each wall 15-100 deg from the line
+// joining the top edges (a 100 deg V's walls are 40 deg, a U's near 90).
+constexpr GrooveLimits kVGrooveLimits{0.5, 50.0, 15 * kDegree, 100 * kDegree};
+
+const char* v_groove_fault(GrooveFault f) noexcept {
+  switch (f) {
+    case GrooveFault::none: return "";
+    case GrooveFault::not_below: return "v-groove: the root is not below the groove's edges (a ridge or a flat plate)";
+    case GrooveFault::too_deep: return "v-groove: deeper than 50 mm below the groove's edges";
+    case GrooveFault::wall_angle: return "v-groove: a wall at an implausible angle to the plates";
+  }
+  return "";
+}
+
+// A closed root whose walls' lines meet at `apex`: with high-low the root faces' step
+// lies beside it. In the left plate's frame (3-D), the root faces stand where the
+// walls are the mismatch apart (the plates' step: the right edge below the left
+// plate); the seam point halfway between the walls there, the ends on them.
+bool closed_root(const geometry::SensorModel& sensor, const Line2& left_plate, const Vec2& left_edge, const Vec2& apex,
+                 const Vec2& right_edge, Vec2 (&ends)[2], Vec2& seam) noexcept {
+  PlateFrame pf;
+  const auto le = sensor.pixel_to_camera(left_edge), a = sensor.pixel_to_camera(apex),
+             re = sensor.pixel_to_camera(right_edge);
+  if (!le || !a || !re || !plate_frame(sensor, left_plate, pf)) return false;
+  auto x = [&](const geometry::Vec3& p) { return pf.along.dot(p - pf.origin); };
+  const double xa = x(a.point), ha = pf.height(a.point);
+  const double sl = (ha - pf.height(le.point)) / (xa - x(le.point)),
+               sr = (pf.height(re.point) - ha) / (x(re.point) - xa);
+  const double m = -pf.height(re.point);
+  const double x0 = std::abs(sl - sr) > 1e-6 ? xa + m / (sl - sr) : xa;
+  auto at = [&](double h) { return sensor.camera_to_pixel(pf.origin + pf.along * x0 + pf.up * h); };
+  const auto l = at(ha + sl * (x0 - xa)), r = at(ha + sr * (x0 - xa)), mid = at(ha + 0.5 * (sl + sr) * (x0 - xa));
+  if (!l || !r || !mid) return false;
+  ends[0] = *l, ends[1] = *r, seam = *mid;
+  return true;
+}
 
 // The groove from coarse left edge, root and right edge: refined as the intersections
-// of the four lines between them.
-bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const std::array<Vec2, 3>& coarse,
-                  FrameResult& out) noexcept {
+// of the four lines between them; the root where the walls end (groove_root.hpp), the
+// seam point the middle of the opening between their ends (3-D), the walls'
+// intersection when they meet.
+bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureSettings& cfg,
+                  const std::array<Vec2, 3>& coarse, FrameResult& out) noexcept {
   Corner corners[3];
   Line2 lines[4];
   for (int j = 0; j < 3; ++j) corners[j].u = coarse[uz(j)].x(), corners[j].uv = coarse[uz(j)];
   if (!refiner.refine(in.measured, corners, 3, lines))
     return no_features(out, "v-groove: a groove side is too short to fit");
+  const Vec2 apex = corners[1].uv;
+  const double tol = 2 * cfg.ransac_inlier_px, beyond = 2.0 * cfg.corner_exclusion_px;
+  Vec2 ends[2] = {apex, apex}, froms[2] = {apex, apex};
+  bool meet = true;
+  for (int s = 0; s < 2; ++s) {
+    const Line2& wall = lines[1 + s];
+    const double u_edge = corners[2 * s].uv.x() + (s == 0 ? 1 : -1) * cfg.corner_exclusion_px;
+    const auto from = last_on_line(in.measured, wall, u_edge, apex.x() + (s == 0 ? beyond : -beyond), tol);
+    if (!from) continue;
+    froms[s] = *from;
+    const auto e = stripe_end_on_line(in.frame, wall, on_line(wall, u_edge), *from, apex, beyond, in.background);
+    if (!e) continue;
+    ends[s] = *e;
+    if (short_of(wall, on_line(wall, u_edge), apex, *e) > kWallsMeetPx) meet = false;
+  }
+  // Open only where the stripe shows it: a hole between the walls (the opening, or
+  // the high-low step's hidden face); a dim spot on a wall is no opening.
+  if (!meet && !hole_between(in.measured, ends[0].x(), ends[1].x())) meet = true;
+  Vec2 seam = apex;
+  if (meet) {
+    if (!closed_root(in.sensor, lines[0], corners[0].uv, apex, corners[2].uv, ends, seam))
+      return no_features(out, "v-groove: the root misses the laser plane");
+  } else {
+    const auto a = in.sensor.pixel_to_camera(ends[0]), b = in.sensor.pixel_to_camera(ends[1]);
+    const auto mid = a && b ? in.sensor.camera_to_pixel(0.5 * (a.point + b.point)) : std::nullopt;
+    if (!mid) return no_features(out, "v-groove: the root opening's ends miss the laser plane");
+    seam = *mid;
+  }
+  const GrooveOutline outline{corners[0].uv, ends[0], ends[1], corners[2].uv};
+  const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
+  if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
   add_feature(out, FeatureName::right_edge, corners[2].uv, corners[2].confidence);
-  add_feature(out, FeatureName::root, corners[1].uv, corners[1].confidence);
-  out.seam.uv = corners[1].uv;
-  measure_groove(in.sensor, corners[0].uv, corners[2].uv, lines[0], in.measured, out);
+  add_feature(out, FeatureName::root, seam, corners[1].confidence);
+  out.seam.uv = seam;
+  measure_groove(in.sensor, outline, lines[0], in.measured, out);
   return true;
 }
 
 }  // namespace
 
 VGrooveLocator::VGrooveLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), refiner_(config.features, width), inliers_(uz(width), 0) {}
+    : cfg_(config.features), refiner_(config.features, width), bevel_(config, width) {}
 
 bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;
   const std::size_t nc = cs.count;
   if (nc == 0) return scanned_root(in, "no turning point in the stripe", out);
-  // The root: a deep candidate on the groove side (nearest the desired point, §6.3).
-  double deepest = 0;
-  for (std::size_t i = 0; i < nc; ++i)
-    if (cs.items[i].dev * cs.groove_sign > deepest) deepest = cs.items[i].dev * cs.groove_sign;
-  int root = -1;
-  double best = 1e300;
-  for (std::size_t i = 0; i < nc; ++i) {
-    const CornerCandidate& cd = cs.items[i];
-    const double depth = cd.dev * cs.groove_sign;
-    if (depth < 0.5 * deepest) continue;
-    const double key = cfg_.desired_uv ? distance_to_desired(cfg_, cd.uv) : -depth;
-    if (key < best) best = key, root = static_cast<int>(i);
-  }
+  const int root = pick_root(cfg_, cs);
   if (root < 0) return scanned_root(in, "no turning point on the groove side", out);
   const CornerCandidate& rc = cs.items[uz(root)];
   // Edges: the strongest opposite-curvature turning point on each side of the root.
@@ -69,11 +125,12 @@ bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
     int& side = cd.uv.x() < rc.uv.x() ? left : right;
     if (side < 0 || std::abs(cd.d2) > std::abs(cs.items[uz(side)].d2)) side = static_cast<int>(i);
   }
-  if ((left < 0 || right < 0) && single_bevel(in, rc, out)) return true;
+  const char* why = "";
+  if ((left < 0 || right < 0) && bevel_.read(in, rc, out, why)) return true;
   if (left < 0 || right < 0)
     return scanned_root(in, left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root",
                         out);
-  return from_corners(in, refiner_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out);
+  return from_corners(in, refiner_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out);
 }
 
 // The root alone, where two straight sides meet in a valley, at their lines'
@@ -132,92 +189,12 @@ int VGrooveLocator::scan_groove_root(const LocatorInput& in) const noexcept {
   return best_i;
 }
 
-// A single-bevel groove: one side bevelled, the other square, i.e. a (nearly) vertical
-// wall that shows as a jump in the stripe right beside the root, out of the groove by
-// at least half the root's depth. Edges: where the bevel leaves the plate on its side
-// (the two lines' intersection), and the wall's top; the root is the bevel line at the
-// wall. False (nothing added) when no such wall and bevel are there.
-bool VGrooveLocator::single_bevel(const LocatorInput& in, const CornerCandidate& rc, FrameResult& out) noexcept {
-  const double* u = in.measured.u.data();
-  const double* v = in.measured.v.data();
-  const std::size_t n = in.measured.size;
-  const Line2& main = in.candidates.main_line;
-  const double sign = in.candidates.groove_sign;
-  const double excl = cfg_.corner_exclusion_px, reach = kCornerWindowArms * cfg_.d2_step_px;
-  const double ru = rc.uv.x(), root_depth = rc.dev * sign;
-  auto depth = [&](std::size_t i) { return sign * main.distance(Vec2(u[i], v[i])); };
-  if (root_depth <= 0 || n < 2) return false;
-  // The wall: the consecutive pair within an arm of the root with the steepest rise.
-  std::size_t wall = 0;  // index of the pair's second point
-  double best = 0.5 * root_depth;
-  for (std::size_t i = 1; i < n; ++i) {
-    const double du = u[i] - u[i - 1], rise = std::abs(depth(i) - depth(i - 1));
-    const double near_u = std::min(std::abs(u[i - 1] - ru), std::abs(u[i] - ru));
-    if (near_u > cfg_.d2_step_px || rise < 2 * du) continue;
-    const bool right_wall = u[i - 1] >= ru - excl;  // bottom at i-1, top at i
-    const double d_bottom = depth(right_wall ? i - 1 : i), d_top = depth(right_wall ? i : i - 1);
-    if (d_bottom - d_top >= best) best = d_bottom - d_top, wall = i;
-  }
-  if (wall == 0) return false;
-  const bool right_wall = u[wall - 1] >= ru - excl;
-  const double wu = 0.5 * (u[wall - 1] + u[wall]);
-  const double dir = right_wall ? -1.0 : 1.0;  // from the wall towards the bevel
-  // Points with dir * (u - from) in (lo, hi], as an index range (u is sorted).
-  auto range = [&](double from, double lo, double hi, std::size_t& i0, std::size_t& i1) {
-    const double a = dir > 0 ? from + lo : from - hi, b = dir > 0 ? from + hi : from - lo;
-    i0 = static_cast<std::size_t>(std::upper_bound(u, u + n, a) - u);
-    i1 = static_cast<std::size_t>(std::upper_bound(u, u + n, b) - u);
-    return i1 > i0 && static_cast<int>(i1 - i0) >= cfg_.min_segment_points;
-  };
-  auto fit = [&](std::size_t i0, std::size_t i1) {
-    return ransac_line({u + i0, i1 - i0}, {v + i0, i1 - i0}, cfg_.ransac_inlier_px, cfg_.ransac_iterations,
-                       {inliers_.data(), i1 - i0});
-  };
-  std::size_t i0 = 0, i1 = 0;
-  // The plate beyond the wall, and the plate on the bevel's side (RANSAC: mostly plate).
-  if (!range(wu, -reach, 0.0, i0, i1)) return false;
-  const auto top_plate = fit(i0, i1);
-  if (!range(wu, excl, reach, i0, i1)) return false;
-  const auto bevel_plate = fit(i0, i1);
-  if (!top_plate || !bevel_plate) return false;
-  // Walking from the root up the bevel: its first point back on the plate.
-  const double on_plate = kOnPlateInliers * cfg_.ransac_inlier_px;
-  double eu = -1;
-  for (std::size_t k = i0; k < i1; ++k) {
-    const std::size_t i = dir > 0 ? k : i1 - 1 - (k - i0);
-    if (dir * (u[i] - ru) < excl) continue;
-    if (std::abs(bevel_plate->distance(Vec2(u[i], v[i]))) <= on_plate) {
-      eu = u[i];
-      break;
-    }
-  }
-  if (eu < 0 || !range(ru, excl, dir * (eu - ru) - excl, i0, i1)) return false;
-  const auto bevel = fit(i0, i1);
-  if (!bevel) return false;
-  const auto edge = intersect(*bevel_plate, *bevel, std::sin(0.03));
-  // The edge lies between the bevel's first plate point (within an arm) and the root.
-  if (!edge || dir * (edge->x() - ru) <= excl || dir * (edge->x() - eu) > cfg_.d2_step_px) return false;
-  const Vec2 root = on_line(*bevel, wu), top = on_line(*top_plate, wu);
-  if (sign * (main.distance(root) - main.distance(top)) < 0.5 * root_depth) return false;
-  const double q_fit = 1.0 / (1.0 + (bevel_plate->rms + bevel->rms + top_plate->rms) / cfg_.ransac_inlier_px);
-  const double q_angle = std::min(1.0, angle_between(*bevel_plate, *bevel) / 0.15);
-  const double inl = std::min({static_cast<double>(bevel->inliers) / static_cast<double>(i1 - i0), 1.0});
-  const double conf = q_fit * q_angle * inl;
-  const Vec2 left = right_wall ? *edge : top, right = right_wall ? top : *edge;
-  add_feature(out, FeatureName::left_edge, left, right_wall ? conf : 0.8 * conf);
-  add_feature(out, FeatureName::right_edge, right, right_wall ? 0.8 * conf : conf);
-  add_feature(out, FeatureName::root, root, 0.8 * conf);  // on the bevel line at the wall: inferred
-  out.seam.uv = root;
-  measure_groove(in.sensor, left, right, right_wall ? *bevel_plate : *top_plate, in.measured, out);
-  return true;
-}
-
 VGrooveBorderLocator::VGrooveBorderLocator(const VisionSettings& config, int width)
-    : refiner_(config.features, width) {}
+    : cfg_(config.features), refiner_(config.features, width) {}
 
 bool VGrooveBorderLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;  // b1, bottom, b2, gravity-centre foot
-  return from_corners(in, refiner_, {cs.items[0].uv, cs.items[1].uv, cs.items[2].uv}, out);
+  return from_corners(in, refiner_, cfg_, {cs.items[0].uv, cs.items[1].uv, cs.items[2].uv}, out);
 }
 
 }  // namespace seamtrack::vision

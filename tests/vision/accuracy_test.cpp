@@ -169,8 +169,8 @@ TEST(Accuracy, RealisticOptics) {
 }
 
 TEST(Accuracy, VGrooveTopWidthAreaAndMismatch) {
-  // 60 deg, 8 mm deep, aligned plates: top width 2 * 8 * tan(30 deg) = 9.238 mm,
-  // cross-section 0.5 * 9.238 * 8 = 36.95 mm^2, mismatch 0.
+  // 60 deg, 8 mm deep, aligned plates, closed root: gap 0, top width
+  // 2 * 8 * tan(30 deg) = 9.238 mm, cross-section 0.5 * 9.238 * 8 = 36.95 mm^2, mismatch 0.
   const sim::Scene scene = sim::parse_scene(test::scene_yaml(JointType::v_groove, Disturbance::clean), "v.yaml");
   sim::Renderer renderer(scene);
   sim::GroundTruth gt = renderer.make_ground_truth();
@@ -182,7 +182,8 @@ TEST(Accuracy, VGrooveTopWidthAreaAndMismatch) {
                           {frame.data, frame.cols, frame.rows, static_cast<std::ptrdiff_t>(frame.step)}, gt);
     pipeline.process(frame, r);
     ASSERT_TRUE(r.ok()) << r.reason;
-    EXPECT_NEAR(r.gap_mm, 2 * 8 * std::tan(M_PI / 6), 0.05);
+    EXPECT_NEAR(r.gap_mm, 0, 0.05);
+    EXPECT_NEAR(r.width_mm, 2 * 8 * std::tan(M_PI / 6), 0.05);
     EXPECT_NEAR(r.area_mm2, 8 * 8 * std::tan(M_PI / 6), 0.4);
     EXPECT_NEAR(r.mismatch_mm, 0, 0.05);
   }

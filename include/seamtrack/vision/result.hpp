@@ -59,6 +59,7 @@ struct FrameResult {
   std::size_t feature_count = 0;
   Feature seam{};  // the point to track
   double gap_mm = kNaN, mismatch_mm = kNaN, area_mm2 = kNaN;
+  double width_mm = kNaN;
   Line2 main_line{};  // image coordinates
   bool has_main_line = false;
   bool roi_used = false;      // searched only the tracked region of interest

@@ -10,7 +10,7 @@
 namespace seamtrack::vision {
 
 enum class VisionMethod { second_difference, geometric_centre, automatic };
-enum class JointType { v_groove, butt, lap, fillet, multi_pass, outside_corner };
+enum class JointType { v_groove, butt, lap, fillet, multi_pass, outside_corner, bevel };
 // How the sub-pixel centre of a column's main peak is taken (docs/vision.md).
 enum class StripeCentre { centroid, crossings };
 
@@ -32,6 +32,7 @@ constexpr std::string_view to_string(JointType j) noexcept {
     case JointType::fillet: return "fillet";
     case JointType::multi_pass: return "multi-pass";
     case JointType::outside_corner: return "outside-corner";
+    case JointType::bevel: return "bevel";
   }
   return "?";
 }
@@ -52,7 +53,7 @@ constexpr std::optional<VisionMethod> parse_vision_method(std::string_view name)
 
 constexpr std::optional<JointType> parse_joint_type(std::string_view name) noexcept {
   for (auto j : {JointType::v_groove, JointType::butt, JointType::lap, JointType::fillet, JointType::multi_pass,
-                 JointType::outside_corner})
+                 JointType::outside_corner, JointType::bevel})
     if (to_string(j) == name) return j;
   return std::nullopt;
 }

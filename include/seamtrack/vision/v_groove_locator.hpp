@@ -1,20 +1,20 @@
-// V-groove joints (single bevel included).
+// V-groove joints (Y: root face, root opening, high-low), and a single bevel read
+// as one.
 //
 // VGrooveLocator, on the second difference's turning points: the root is the deep
 // turning point on the groove side (nearest desired_uv when set, §6.3), the edges the
 // strongest opposite-curvature turning points at least a fit's length away on each
-// side, refined as the intersections of four lines. Without an edge on one side: a
-// single bevel (a square wall beside the root); failing that, or without turning
-// points, the root alone where two straight sides meet in a valley (scanned), at half
-// confidence.
+// side, refined as the intersections of four lines; the seam point is the middle of
+// the root opening where the walls end (groove_root.hpp), and the groove's 3-D shape
+// must be plausible. Without an edge on one side: a single bevel (BevelLocator);
+// failing that, or without turning points, the root alone where two straight sides
+// meet in a valley (scanned), at half confidence.
 //
 // VGrooveBorderLocator, on the geometric centre's candidates: the borders b1, b2 and
 // the groove bottom refined the same way.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
+#include "seamtrack/vision/bevel_locator.hpp"
 #include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/settings.hpp"
@@ -27,13 +27,12 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
-  bool single_bevel(const LocatorInput& in, const CornerCandidate& root, FrameResult& out) noexcept;
   bool scanned_root(const LocatorInput& in, const char* why, FrameResult& out) noexcept;
   int scan_groove_root(const LocatorInput& in) const noexcept;
 
   FeatureSettings cfg_;
   CornerRefiner refiner_;
-  std::vector<std::uint8_t> inliers_;  // RANSAC's, for the single bevel's lines
+  BevelLocator bevel_;
 };
 
 class VGrooveBorderLocator final : public JointLocator {
@@ -42,6 +41,7 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
+  FeatureSettings cfg_;
   CornerRefiner refiner_;
 };
 

@@ -1,0 +1,71 @@
+// Where a groove's walls end at its root, for the V-groove and bevel locators. The
+// walls' lines meet at their intersection (the apex) only when the root is closed;
+// with a root opening, a root face seen or a high-low step, the stripe leaves each
+// wall before it. A wall's end: walking its fitted line from the wall towards the
+// apex, the point where the current frame's brightness on the line falls to half its
+// level on the wall.
+#pragma once
+
+#include <optional>
+
+#include "seamtrack/common/image.hpp"
+#include "seamtrack/geometry/sensor_model.hpp"
+#include "seamtrack/geometry/types.hpp"
+#include "seamtrack/vision/centre_line.hpp"
+#include "seamtrack/vision/corner_candidates.hpp"
+#include "seamtrack/vision/joint_measure.hpp"
+#include "seamtrack/vision/line_fit.hpp"
+#include "seamtrack/vision/settings.hpp"
+
+namespace seamtrack::vision {
+
+inline constexpr double kDegree = 3.14159265358979323846 / 180;
+
+// An end less than this short of the apex (px along the wall) counts as the apex:
+// the walls meet.
+inline constexpr double kWallsMeetPx = 1.0;
+
+// The last measured centre on `line` (within tol_px) walking from u_from towards
+// u_to, before the centres leave it (kOffLinePoints in a row off it); its foot on the
+// line. nullopt when none is on it.
+std::optional<geometry::Vec2> last_on_line(const Polyline& measured, const Line2& line, double u_from, double u_to,
+                                           double tol_px) noexcept;
+
+// Whether the measured centres have a hole (more than 2 columns) near or between u0 and u1.
+bool hole_between(const Polyline& measured, double u0, double u1) noexcept;
+
+// Walking `line` from `from` (on the wall, in the stripe) towards `to`, at most
+// `beyond` px past it: where the brightness on the line (a 3 px band across it, above
+// `background`) falls to half the wall's (its median 4-20 px behind `from`, on the
+// wall: wall_from is its other end). When
+// `from` is already dim (past the fall), walking back from it towards wall_from.
+// nullopt when it does not fall there, or the wall is not lit.
+std::optional<geometry::Vec2> stripe_end_on_line(const common::ImageView& f, const Line2& line,
+                                                 const geometry::Vec2& wall_from, const geometry::Vec2& from,
+                                                 const geometry::Vec2& to, double beyond, double background) noexcept;
+
+// How far `p` lies short of `apex` walking along `line` from wall_from (px; negative past it).
+double short_of(const Line2& line, const geometry::Vec2& wall_from, const geometry::Vec2& apex,
+                const geometry::Vec2& p) noexcept;
+
+// The root candidate: a turning point on the groove side at least half as deep as the
+// deepest, the deepest (nearest features.desired_uv when set, §6.3); -1 when none.
+int pick_root(const FeatureSettings& config, const CornerCandidates& cs) noexcept;
+
+// A groove's 3-D shape in the laser plane against the plausible range of its family.
+// Depth: of the seam point below the line joining the top edges (away from the
+// camera); wall angle: each wall, from its top edge to its root end, against that line.
+struct GrooveLimits {
+  double min_depth_mm, max_depth_mm;
+  double min_wall_rad, max_wall_rad;
+};
+enum class GrooveFault {
+  none,
+  not_below,  // the root is not below its edges: a ridge, a raised block or a flat plate
+  too_deep,
+  wall_angle,  // a wall flat, overhanging or rising towards the root
+};
+GrooveFault check_groove(const geometry::SensorModel& sensor, const GrooveOutline& groove, const geometry::Vec2& seam,
+                         const GrooveLimits& limits) noexcept;
+
+}  // namespace seamtrack::vision
