@@ -18,7 +18,7 @@ namespace {
 constexpr double kOnPlateInliers = 3.0;
 // Plausible single bevels: 0.5-50 mm deep; the bevel 15-85 deg from the plate, the
 // square face within 20 deg of the plate's normal (the wall angle limits cover both).
-constexpr GrooveLimits kBevelLimits{0.5, 50.0, 15 * kDegree, 110 * kDegree};
+constexpr GrooveLimits kBevelLimits{0.5, 50.0, 15 * kRadPerDegree, 110 * kRadPerDegree};
 
 const char* bevel_fault(GrooveFault f) noexcept {
   switch (f) {

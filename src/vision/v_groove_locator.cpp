@@ -18,7 +18,7 @@ namespace {
 constexpr double kMinScannedRootConfidence = 0.25;
 // Plausible V, Y and U grooves: 0.5-50 mm deep; each wall 15-100 deg from the line
 // joining the top edges (a 100 deg V's walls are 40 deg, a U's near 90).
-constexpr GrooveLimits kVGrooveLimits{0.5, 50.0, 15 * kDegree, 100 * kDegree};
+constexpr GrooveLimits kVGrooveLimits{0.5, 50.0, 15 * kRadPerDegree, 100 * kRadPerDegree};
 
 const char* v_groove_fault(GrooveFault f) noexcept {
   switch (f) {

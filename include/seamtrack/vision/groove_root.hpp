@@ -19,7 +19,7 @@
 
 namespace seamtrack::vision {
 
-inline constexpr double kDegree = 3.14159265358979323846 / 180;
+inline constexpr double kRadPerDegree = 3.14159265358979323846 / 180;
 
 // An end less than this short of the apex (px along the wall) counts as the apex:
 // the walls meet.
