@@ -59,7 +59,7 @@ struct FamilyKey {
   std::string_view what;
 };
 void check_family_keys(const Node& n, JointType type) {
-  static const FamilyKey kKeys[] = {
+  static const FamilyKey family_keys[] = {
       {"bevel_angle_deg", {JointType::bevel}, "a bevel joint"},
       {"square_side", {JointType::bevel}, "a bevel joint"},
       {"root_radius", {JointType::u_groove}, "a u_groove joint"},
@@ -71,7 +71,7 @@ void check_family_keys(const Node& n, JointType type) {
       {"upper_side", {JointType::lap}, "a lap joint"},
       {"edge", {JointType::lap}, "a lap joint"},
   };
-  for (const auto& k : kKeys)
+  for (const auto& k : family_keys)
     if (auto v = n.find(k.key); v && std::find(k.types.begin(), k.types.end(), type) == k.types.end())
       v->fail("applies to " + std::string(k.what) + " only");
 }
