@@ -53,6 +53,7 @@ nlohmann::json to_json(const GroundTruth& gt, RenderStatus status, bool with_cen
   j["width_mm"] = num(gt.width_mm);
   j["mismatch_mm"] = num(gt.mismatch_mm);
   j["area_mm2"] = num(gt.area_mm2);
+  j["joint_visible"] = gt.joint_visible;
   j["arc_on"] = gt.arc_on;
   j["scrap_in_view"] = gt.scrap_in_view;
   nlohmann::json drops = nlohmann::json::array();

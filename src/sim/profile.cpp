@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 namespace seamtrack::sim {
@@ -81,6 +82,13 @@ void set(Profile& out, Feature f, const Vec2& p) noexcept {
   out.has_feature[std::size_t(f)] = true;
 }
 
+// The points the seam point is built from (the joint is visible when all are on the stripe).
+void defining(Profile& out, std::initializer_list<Vec2> pts) noexcept {
+  out.n_defining = 0;
+  for (const Vec2& p : pts)
+    if (out.n_defining < out.defining.size()) out.defining[out.n_defining++] = p;
+}
+
 // A polyline without repeated points (a zero-length segment has no normal).
 struct Points {
   std::array<Vec2, 2 * MeasureGeometry::kMaxArea> p{};
@@ -144,6 +152,7 @@ void v_groove(const JointSpec& j, double gap, double mismatch, Profile& out) noe
   set(out, Feature::right_edge, re);
   set(out, Feature::root, Vec2(0, -wall - mismatch / 2));  // between the bevel ends
   groove_measures(out.measure, le, re, lr, rr);
+  defining(out, {lr, rr});
   Points poly;
   poly << le << lr << rr << re;
   area_polygon(out.measure, poly);
@@ -189,6 +198,7 @@ void bevel(const JointSpec& j, double gap, double mismatch, Profile& out) noexce
   set(out, Feature::left_edge, le);
   set(out, Feature::right_edge, re);
   set(out, Feature::root, (bevel_end + square_at) / 2);
+  defining(out, {bevel_end, j.square_side == Side::right ? re : le});  // the square face from its top edge
   const bool right_square = j.square_side == Side::right;
   groove_measures(out.measure, le, re, right_square ? bevel_end : square_at, right_square ? square_at : bevel_end);
   Points poly;
@@ -240,6 +250,7 @@ void u_groove(const JointSpec& j, double gap, double mismatch, Profile& out) noe
   set(out, Feature::right_edge, re);
   set(out, Feature::root, (bl + br) / 2);
   groove_measures(out.measure, le, re, bl, br);
+  defining(out, {bl, br});
   Points poly = lwall;
   for (std::size_t i = 0; i < rwall.n; ++i) poly << rwall.p[i];
   area_polygon(out.measure, poly);
@@ -283,6 +294,7 @@ void multi_pass(const JointSpec& j, double gap, double mismatch, Profile& out) n
   set(out, Feature::centre, Vec2::Zero());
   set(out, Feature::centre_foot, Vec2::Zero());
   out.seam_feature = Feature::centre_foot;
+  defining(out, {le, re});
   auto& m = out.measure;
   m.ref_a = le - Vec2(kReach, 0);
   m.ref_b = le;
@@ -324,6 +336,7 @@ void butt(const JointSpec& j, double gap, double mm, Profile& out) noexcept {
   set(out, Feature::left_edge, {-g, 0});
   set(out, Feature::right_edge, {g, -mm});
   set(out, Feature::root, {0, -mm / 2});  // mid-point of the edges: what the torch aims at
+  defining(out, {{-g, 0}, {g, -mm}});
   auto& m = out.measure;
   m.ref_a = {-g - kReach, 0};
   m.ref_b = {-g, 0};
@@ -384,6 +397,7 @@ void lap(const JointSpec& j, Profile& out) noexcept {
     out.segments[i].specular = out.segments[i].a.y() != out.segments[i].b.y();
   set(out, mirror ? Feature::right_edge : Feature::left_edge, transformed(top, mirror, 0));
   set(out, Feature::root, {0, 0});
+  defining(out, {transformed(top, mirror, 0), {0, 0}});
   auto& m = out.measure;  // the step height above the lower plate
   m.ref_a = transformed(Vec2(0, 0), mirror, 0);
   m.ref_b = transformed(Vec2(kReach, 0), mirror, 0);
@@ -420,6 +434,7 @@ void fillet(const JointSpec& j, double gap, Profile& out) noexcept {
   m.gap = m.gap_across = true;
   m.gap_a = Vec2(0, 0);
   m.gap_b = transformed(dw * (gap / std::sin(j.included_angle)), mirror, rot);
+  defining(out, {Vec2(0, 0), m.gap_b});  // the flange at the root, the web face's end
 }
 
 // Outside corner: two plate surfaces falling away from the apex (convex towards the sensor).
@@ -429,6 +444,7 @@ void outside_corner(const JointSpec& j, Profile& out) noexcept {
   pts << l * Vec2(-std::sin(h), -std::cos(h)) << Vec2(0, 0) << l * Vec2(std::sin(h), -std::cos(h));
   add(out, transformed(pts, false, j.rotation), 1.0f, false);
   set(out, Feature::root, {0, 0});
+  defining(out, {Vec2(0, 0)});
 }
 
 }  // namespace
@@ -440,6 +456,7 @@ void build_profile(const JointSpec& j, const ScrapSpec& scrap, double s, Profile
   out.has_feature.fill(false);
   out.seam_feature = Feature::root;
   out.measure = MeasureGeometry{};
+  out.n_defining = 0;
   const double gap = std::max(0.0, (j.type == JointType::butt ? j.gap : j.root_gap) + j.gap_rate * s);
   const double mm = j.mismatch + j.mismatch_rate * s;
   const double w = j.half_width;
@@ -456,6 +473,7 @@ void build_profile(const JointSpec& j, const ScrapSpec& scrap, double s, Profile
       const Vec2 pts[] = {{-w, 0}, {w, 0}};
       out.add_piece(pts, 2, 1.0f, false);
       set(out, Feature::root, {0, 0});  // the seam line drawn on the plate
+      defining(out, {Vec2(0, 0)});
       break;
     }
     case JointType::step: {
@@ -465,6 +483,7 @@ void build_profile(const JointSpec& j, const ScrapSpec& scrap, double s, Profile
       set(out, Feature::left_edge, {-b, hh});
       set(out, Feature::right_edge, {b, hh});
       set(out, Feature::root, {0, hh});  // the middle of the block top
+      defining(out, {{-b, hh}, {b, hh}});
       break;
     }
   }

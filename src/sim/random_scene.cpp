@@ -122,8 +122,8 @@ void draw_optics(Draw& d, OpticsSpec& o, RandomDraw& r) {
   o.shot_noise = d.uniform(0, 0.4);
   o.background = d.uniform(0, 15);
   o.black_level = d.uniform(0, 6);
-  o.defocus_px_per_mm = d.uniform(0, 0.5);
-  o.blur_px = d.uniform(0, 0.8);
+  o.defocus_px_per_mm = d.uniform(0, 0.15);  // small: fwhm_px stays the width the frame shows
+  o.blur_px = d.uniform(0, 0.5);
   if (d.chance(0.25)) {
     o.ghost_ratio = d.uniform(0.02, 0.1);
     o.ghost_offset_px = d.sign() * d.uniform(12, 20);

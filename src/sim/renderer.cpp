@@ -459,7 +459,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
     return RenderStatus::bad_pose;
   gt.frame = frame;
   gt.w_T_e = w_T_e;
-  gt.arc_on = gt.scrap_in_view = false;
+  gt.arc_on = gt.scrap_in_view = gt.joint_visible = false;
   gt.n_dropouts = 0;
   for (auto& f : gt.features) f = FeaturePoint{};
   gt.seam_point = FeaturePoint{};
@@ -494,6 +494,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
     gt.seam_feature = profile_.seam_feature;
     gt.seam_point = gt.features[std::size_t(profile_.seam_feature)];
     measurements(gt);
+    joint_visibility(gt);
     const std::span<const Sample> direct(samples_.data(), n_samples_);
     if (scene_.optics.ghost_ratio > 0)
       draw_samples(direct, float(scene_.optics.ghost_ratio), float(scene_.optics.ghost_offset_px));

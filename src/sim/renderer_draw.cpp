@@ -163,11 +163,16 @@ void Renderer::draw_dropouts(std::uint64_t seed, GroundTruth& gt) noexcept {
   }
   // A feature in a stretch dimmed below half is not seen.
   if (d.residual >= 0.5) return;
+  auto dimmed = [&](double u) {
+    for (std::size_t k = 0; k < gt.n_dropouts; ++k)
+      if (u > gt.dropouts[k][0] + kRamp / 2 && u < gt.dropouts[k][1] - kRamp / 2) return true;
+    return false;
+  };
   for (auto& fp : gt.features)
-    for (std::size_t k = 0; k < gt.n_dropouts && fp.on_stripe; ++k)
-      if (fp.pixel.x() > gt.dropouts[k][0] + kRamp / 2 && fp.pixel.x() < gt.dropouts[k][1] - kRamp / 2)
-        fp.on_stripe = false;
+    if (fp.on_stripe && dimmed(fp.pixel.x())) fp.on_stripe = false;
   gt.seam_point.on_stripe = gt.features[std::size_t(gt.seam_feature)].on_stripe;
+  for (std::size_t i = 0; i < profile_.n_defining; ++i)
+    if (dimmed(defining_u_[i])) gt.joint_visible = false;
 }
 
 }  // namespace seamtrack::sim

@@ -10,14 +10,11 @@ namespace seamtrack::sim {
 using geometry::Vec2;
 using geometry::Vec3;
 
-void Renderer::fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept {
-  fp = FeaturePoint{};
-  const std::size_t k = std::size_t(f);
-  if (!p.has_feature[k] || f == Feature::centre || f == Feature::centre_foot) return;
+FeaturePoint Renderer::point_truth(const Profile& p, const Vec2& q) const noexcept {
+  FeaturePoint fp;
   fp.defined = true;
-  const Vec2 q = p.feature[k];
   Hit hit{};
-  if (!locate(q.x(), q.y(), seam_s_, hit)) return;
+  if (!locate(q.x(), q.y(), seam_s_, hit)) return fp;
   fp.world = hit.world;
   fp.camera = c_T_w_ * hit.world;
   fp.end_effector = sensor_.e_T_c() * fp.camera;
@@ -31,6 +28,23 @@ void Renderer::fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const
     const double t = std::clamp((q - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
     if ((s.a + t * e - q).norm() < 1e-6)
       fp.on_stripe = sees(p, hit, q.x(), q.y(), i, true) && sees(p, hit, q.x(), q.y(), i, false);
+  }
+  return fp;
+}
+
+void Renderer::fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept {
+  fp = FeaturePoint{};
+  const std::size_t k = std::size_t(f);
+  if (!p.has_feature[k] || f == Feature::centre || f == Feature::centre_foot) return;
+  fp = point_truth(p, p.feature[k]);
+}
+
+void Renderer::joint_visibility(GroundTruth& gt) noexcept {
+  gt.joint_visible = profile_.n_defining > 0;
+  for (std::size_t i = 0; i < profile_.n_defining; ++i) {
+    const FeaturePoint fp = point_truth(profile_, profile_.defining[i]);
+    defining_u_[i] = fp.pixel.x();
+    gt.joint_visible = gt.joint_visible && fp.on_stripe;
   }
 }
 

@@ -260,3 +260,22 @@ TEST(JointTruth, FamilyNames) {
   Renderer r = make("{type: bevel}");
   EXPECT_EQ(view(r).gt.joint, JointType::bevel);
 }
+
+// The joint is visible when every point its seam point is built from is on the stripe: a
+// root opening's bevel ends in the nominal view, not when a wall hides them, nor in a dropout.
+TEST(JointTruth, JointVisibility) {
+  const std::string v = "{type: v_groove, included_angle_deg: 40, depth: 12, root_gap: 1.5, root_face: 1}";
+  Renderer r = make(v);
+  EXPECT_TRUE(view(r).gt.joint_visible);
+  EXPECT_FALSE(view(r, geometry::pose_from_xyz_rpy({0, 0, 0}, {0.6, 0, 0})).gt.joint_visible);  // rolled 34 deg
+  Renderer dark = testkit::renderer("seed: 3\njoint: " + v +
+                                    "\ndisturbances: {dropout: {count: 8, length_px: 500, residual: 0}}\n");
+  const auto f = view(dark);
+  EXPECT_FALSE(f.gt.joint_visible);
+  EXPECT_FALSE(f.gt.features[std::size_t(Feature::left_edge)].on_stripe);
+  // A lap's root at the foot of a square edge face is hidden (seen as a jump); sheared, it is seen.
+  Renderer lap = make("{type: lap, thickness: 3}");
+  EXPECT_FALSE(view(lap).gt.joint_visible);
+  Renderer sheared = make("{type: lap, thickness: 3, edge: {type: sheared, angle_deg: 15}}");
+  EXPECT_TRUE(view(sheared).gt.joint_visible);
+}

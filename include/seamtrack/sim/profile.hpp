@@ -54,6 +54,11 @@ struct Profile {
   Feature seam_feature = Feature::root;
   double z_max = 0;  // highest surface point (rays above it are unobstructed)
   MeasureGeometry measure;
+  // The points the seam point is built from (bevel ends, top edges, ...): the joint is
+  // visible when all of them are on the stripe.
+  static constexpr std::size_t kMaxDefining = 4;
+  std::array<geometry::Vec2, kMaxDefining> defining{};
+  std::size_t n_defining = 0;
 
   // Appends a connected polyline as a new piece. Returns false when full.
   bool add_piece(const geometry::Vec2* points, std::size_t n, float albedo, bool specular) noexcept;
