@@ -279,3 +279,16 @@ TEST(JointTruth, JointVisibility) {
   Renderer sheared = make("{type: lap, thickness: 3, edge: {type: sheared, angle_deg: 15}}");
   EXPECT_TRUE(view(sheared).gt.joint_visible);
 }
+
+// Multi-pass: the width between the top edges, and the area left above the bead (the
+// trapezoid above the fill chord, less the bead's circular segment over the chord).
+TEST(JointTruth, MultiPassWidthAndArea) {
+  Renderer r = make(
+      "{type: multi_pass, depth: 10, included_angle_deg: 60, root_gap: 1, beads: {count: 1, fill: 3, "
+      "crown: 1}}");
+  const auto f = view(r);
+  const double t = std::tan(30 * kDeg), top = 2 * (0.5 + 10 * t), chord = 2 * (0.5 + 3 * t), c = 1;
+  const double rad = (chord * chord / 4 + c * c) / (2 * c);
+  const double segment = rad * rad * std::acos((rad - c) / rad) - (rad - c) * std::sqrt(2 * rad * c - c * c);
+  expect_measures(f, kNaN, top, kNaN, (top + chord) / 2 * 7 - segment, "multi-pass", 0.05);
+}
