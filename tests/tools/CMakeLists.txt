@@ -19,3 +19,5 @@ set_tests_properties(seam-calib.Cli PROPERTIES LABELS "calib" TIMEOUT 300)
 add_test(NAME seam-extract.MeasureProfile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_extract_profile.sh
          ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(seam-extract.MeasureProfile PROPERTIES LABELS "vision" TIMEOUT 120)
+add_test(NAME seam-render.Random COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_render_random.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(seam-render.Random PROPERTIES LABELS "sim" TIMEOUT 120)
