@@ -54,6 +54,7 @@ nlohmann::json to_json(const GroundTruth& gt, RenderStatus status, bool with_cen
   j["mismatch_mm"] = num(gt.mismatch_mm);
   j["area_mm2"] = num(gt.area_mm2);
   j["joint_visible"] = gt.joint_visible;
+  j["seam_glare"] = std::round(gt.seam_glare * 10) / 10;
   j["arc_on"] = gt.arc_on;
   j["scrap_in_view"] = gt.scrap_in_view;
   nlohmann::json drops = nlohmann::json::array();

@@ -461,6 +461,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
   gt.w_T_e = w_T_e;
   gt.arc_on = gt.scrap_in_view = gt.joint_visible = false;
   gt.n_dropouts = 0;
+  gt.seam_glare = 0;
   for (auto& f : gt.features) f = FeaturePoint{};
   gt.seam_point = FeaturePoint{};
   gt.joint = scene_.joint.type;
@@ -507,6 +508,7 @@ RenderStatus Renderer::render(const Pose& w_T_e, std::uint64_t frame, common::Mu
     std::fill(gt.crossings.begin(), gt.crossings.end(), std::uint8_t(0));
   }
   draw_disturbances(seed, gt);
+  if (status == RenderStatus::ok) glare_truth(gt);
   compose(seed, out);
   return status;
 }

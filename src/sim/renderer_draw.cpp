@@ -172,7 +172,7 @@ void Renderer::draw_dropouts(std::uint64_t seed, GroundTruth& gt) noexcept {
     if (fp.on_stripe && dimmed(fp.pixel.x())) fp.on_stripe = false;
   gt.seam_point.on_stripe = gt.features[std::size_t(gt.seam_feature)].on_stripe;
   for (std::size_t i = 0; i < profile_.n_defining; ++i)
-    if (dimmed(defining_u_[i])) gt.joint_visible = false;
+    if (dimmed(defining_px_[i].x())) gt.joint_visible = false;
 }
 
 }  // namespace seamtrack::sim

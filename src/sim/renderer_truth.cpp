@@ -43,7 +43,7 @@ void Renderer::joint_visibility(GroundTruth& gt) noexcept {
   gt.joint_visible = profile_.n_defining > 0;
   for (std::size_t i = 0; i < profile_.n_defining; ++i) {
     const FeaturePoint fp = point_truth(profile_, profile_.defining[i]);
-    defining_u_[i] = fp.pixel.x();
+    defining_px_[i] = fp.pixel;
     gt.joint_visible = gt.joint_visible && fp.on_stripe;
   }
 }
@@ -97,6 +97,22 @@ void Renderer::measurements(GroundTruth& gt) const noexcept {
   gt.width_mm = m.width_mm;
   gt.mismatch_mm = m.mismatch_mm;
   gt.area_mm2 = m.area_mm2;
+}
+
+float Renderer::glare_at(const Vec2& px) const noexcept {
+  if (!(px.x() > -0.5 && px.x() < w_ - 0.5 && px.y() > -0.5 && px.y() < h_ - 0.5)) return 0;
+  const auto u = std::size_t(std::lround(px.x())), v = std::size_t(std::lround(px.y()));
+  return float(scene_.optics.gain) * (glow_a_ * glow_row_[v] * glow_col_[u] + halo_a_ * halo_row_[v] * halo_col_[u]);
+}
+
+void Renderer::glare_truth(GroundTruth& gt) const noexcept {
+  // Less than this many grey levels left below saturation: the stripe cannot be told from the glow.
+  constexpr float kHeadroom = 20;
+  gt.seam_glare = 0;
+  if (!gt.arc_on) return;
+  gt.seam_glare = glare_at(gt.seam_point.pixel);
+  for (std::size_t i = 0; i < profile_.n_defining; ++i)
+    if (glare_at(defining_px_[i]) > 255 - kHeadroom) gt.joint_visible = false;
 }
 
 }  // namespace seamtrack::sim

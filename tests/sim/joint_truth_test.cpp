@@ -273,6 +273,18 @@ TEST(JointTruth, JointVisibility) {
   const auto f = view(dark);
   EXPECT_FALSE(f.gt.joint_visible);
   EXPECT_FALSE(f.gt.features[std::size_t(Feature::left_edge)].on_stripe);
+  // Nor under a saturating arc; with the arc well beside the seam it is.
+  Renderer glare = testkit::renderer("seed: 3\njoint: " + v +
+                                     "\ndisturbances: {arc: {behind: 0, intensity: 3000, radius: 3, flicker: 0}}\n");
+  const auto g = view(glare);
+  EXPECT_FALSE(g.gt.joint_visible);
+  EXPECT_GT(g.gt.seam_glare, 1000);
+  Renderer beside =
+      testkit::renderer("seed: 3\njoint: " + v +
+                        "\ndisturbances: {arc: {behind: 0, lateral: 25, intensity: 3000, radius: 3, flicker: 0}}\n");
+  const auto b = view(beside);
+  EXPECT_TRUE(b.gt.joint_visible);
+  EXPECT_LT(b.gt.seam_glare, 100);
   // A lap's root at the foot of a square edge face is hidden (seen as a jump); sheared, it is seen.
   Renderer lap = make("{type: lap, thickness: 3}");
   EXPECT_FALSE(view(lap).gt.joint_visible);

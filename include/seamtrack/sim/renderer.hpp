@@ -59,9 +59,10 @@ struct GroundTruth {
   std::vector<float> centre_v;
   std::vector<float> centre_intensity;  // its peak grey level before noise and clipping
   std::vector<std::uint8_t> crossings;  // how many times the stripe crosses the column
-  // Every point the seam point is built from (Profile::defining) is lit and seen, and
-  // none is in a dropout: the joint can be located in this frame.
+  // Every point the seam point is built from (Profile::defining) is lit and seen, none
+  // is in a dropout nor drowned in arc glare: the joint can be located in this frame.
   bool joint_visible = false;
+  float seam_glare = 0;  // arc glow + halo at the seam point's pixel, grey levels (before noise, clipping)
   bool arc_on = false;
   bool scrap_in_view = false;
   // Dropout stretches drawn in this frame, [u0, u1] px (features there are off the stripe).
@@ -115,6 +116,8 @@ private:
   FeaturePoint point_truth(const Profile& p, const geometry::Vec2& q) const noexcept;
   void fill_feature(const Profile& p, Feature f, FeaturePoint& fp) const noexcept;
   void joint_visibility(GroundTruth& gt) noexcept;
+  float glare_at(const geometry::Vec2& px) const noexcept;
+  void glare_truth(GroundTruth& gt) const noexcept;
   bool sees(const Profile& p, const Hit& hit, double y, double z, std::size_t seg, bool laser) const noexcept;
   void sample_profile(const Profile& p) noexcept;
   void add_reflections(const Profile& p) noexcept;
@@ -146,7 +149,7 @@ private:
   double seam_s_ = 0;
   bool far_is_down_ = true;
   Profile profile_{};
-  std::array<double, Profile::kMaxDefining> defining_u_{};  // image u of the defining points
+  std::array<geometry::Vec2, Profile::kMaxDefining> defining_px_{};  // the defining points in the image
   std::vector<Sample> samples_, reflected_;
   std::size_t n_samples_ = 0, n_reflected_ = 0;
   std::vector<float> light_;    // laser + emitted light, grey levels
