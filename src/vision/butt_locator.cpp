@@ -10,12 +10,15 @@ namespace seamtrack::vision {
 using geometry::Vec2;
 
 namespace {
-constexpr double kRiseInliers = 3.0;    // rises_between: nearer than both plates by this many inlier widths
-constexpr double kClosedLight = 0.05;   // lit_along_plates: a closed seam's line keeps this share of the light ...
-constexpr double kClosedMinGrey = 6.0;  // ... and at least this many grey levels above its surroundings
-constexpr int kPeakRows = 2;            // a column's stripe peak: within this many rows of the line
-constexpr int kSurroundRows = 6;        // its surroundings: this many rows off the line
-constexpr int kReferenceColumns = 9;    // the plate's light: median over this many columns before the end
+constexpr double kRiseInliers = 3.0;     // rises_between: nearer than both plates by this many inlier widths
+constexpr double kClosedLight = 0.05;    // lit_along_plates: a closed seam's line keeps this share of the light ...
+constexpr double kClosedMinGrey = 6.0;   // ... and at least this many grey levels above its surroundings
+constexpr int kPeakRows = 2;             // a column's stripe peak: within this many rows of the line
+constexpr int kSurroundRows = 6;         // its surroundings: this many rows off the line
+constexpr int kReferenceColumns = 9;     // the plate's light: median over this many columns before the end
+constexpr double kMaxGapMm = 6;          // twice the catalogue's widest gap: wider is stripe missing, not a gap
+constexpr double kMaxClosedLineMm = 1;   // a closed seam's dark line: at most this wide ...
+constexpr double kClosedLitShare = 0.8;  // ... with its faint stripe on the plates' line in this share of it
 }  // namespace
 
 ButtLocator::ButtLocator(const VisionSettings& config, int width)
@@ -38,11 +41,16 @@ bool ButtLocator::rises_between(const LocatorInput& in, const StripePieces& p) c
 // cancels): a closed seam's dark line, not an open gap.
 bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept {
   const common::ImageView& f = in.frame;
+  if ((p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm) return false;
+  // A column's peak above its surroundings, where the peak is on the line (a reflection
+  // or a spatter streak crossing the hole is not).
   auto peak = [&](int c, double v) {
     const int r0 = static_cast<int>(std::lround(v));
     if (c < 0 || c >= f.width || r0 - kSurroundRows < 0 || r0 + kSurroundRows >= f.height) return 0.0;
-    int best = 0;
-    for (int r = r0 - kPeakRows; r <= r0 + kPeakRows; ++r) best = std::max(best, static_cast<int>(f.at(r, c)));
+    int best = 0, at = r0;
+    for (int r = r0 - kPeakRows; r <= r0 + kPeakRows; ++r)
+      if (f.at(r, c) > best) best = f.at(r, c), at = r;
+    if (std::abs(at - r0) > 1) return 0.0;
     const int around = std::min(f.at(r0 - kSurroundRows, c), f.at(r0 + kSurroundRows, c));
     return static_cast<double>(best - around);
   };
@@ -57,7 +65,7 @@ bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p
   int lit = 0, n = 0;
   for (int c = c0; c <= c1; ++c, ++n)
     lit += peak(c, 0.5 * (on_line(p.lines[0], c).y() + on_line(p.lines[1], c).y())) >= need;
-  return 2 * lit > n;
+  return lit >= kClosedLitShare * n;
 }
 
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
@@ -71,6 +79,8 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   // with nothing of a joint in it: missing stripe, not a gap.
   if (cfg_.max_gap_px > 0 && b.x() - a.x() > cfg_.max_gap_px)
     return no_features(out, "butt: the stripe is missing over more than max_gap_px (a dim surface, not a gap)");
+  if ((p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxGapMm)
+    return no_features(out, "butt: the pieces beside the hole are too far apart for a gap");
   if (rises_between(in, p)) return no_features(out, "butt: the stripe rises between the plates (not a gap)");
   if (surfaces_.returns_to(in.measured, p.lines[1], p.lines[0], b.x(), +1) ||
       surfaces_.returns_to(in.measured, p.lines[0], p.lines[1], a.x(), -1))

@@ -17,11 +17,15 @@ constexpr double kMinStepNoise = 8.0;     // find_step: the smallest offset, in 
 constexpr double kMinStepInliers = 3.0;   // ... and in RANSAC inlier widths
 constexpr double kStepMaxAngle = 0.05;    // find_step: the two sides' largest angle, rad
 constexpr int kMaxStepTests = 64;         // find_step: splits fitted at most
-constexpr double kOffPlateInliers = 2.0;  // a face centre: off both plates' lines by this many inlier widths
+constexpr double kOffPlateInliers = 4.0;  // a face centre: off both plates' lines by this many inlier widths
 constexpr int kMinFacePoints = 4;         // a seen face: at least this many centres ...
 constexpr double kMinFaceShare = 0.4;     // ... over this share of the step's height
 constexpr double kMinFaceAngle = 0.6;     // ... at least this steep to the plates, rad
 constexpr double kNearStripePx = 3.0;     // the root: within the edge-root distance plus this of a centre
+constexpr double kMaxStartSlack = 0.25;   // hidden_root: the lower stripe's start off the corner, in step heights ...
+constexpr double kStartSlackMm = 0.2;     // ... plus this
+constexpr double kMaxHidden = 2.0;        // hidden_root: the lower plate hidden behind the edge, in step heights
+constexpr double kSquareEdgePx = 1.5;     // hidden_root: the lower start this close to the edge's foot: a square edge
 }  // namespace
 
 LapLocator::LapLocator(const VisionSettings& config, int width)
@@ -94,6 +98,8 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
   const int up = far * p.lines[1].distance(p.ends[0]) < 0 ? 0 : 1;
   const Line2 &upper = p.lines[up], &lower = p.lines[1 - up];
   const int away = up == 0 ? -1 : 1;  // from the step over the upper plate
+  if (std::abs(lower.distance(p.ends[up])) < kMinStepInliers * cfg_.ransac_inlier_px)
+    return no_features(out, "lap: no step between the pieces (one surface)");
   Vec2 edge = p.ends[up], root;
   double conf = p.confidence;
   Line2 face;
@@ -101,14 +107,9 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
     const auto r = intersect(face, lower), e = intersect(face, upper);
     if (!r || !e) return no_features(out, "lap: the step face does not meet the plates");
     root = *r, edge = *e;
+  } else if (!hidden_root(in, p, up, step_only, root, out)) {
+    return false;
   } else {
-    // Hidden under the edge: the foot of the edge on the lower plate's 3-D line (a square edge).
-    const auto l0 = in.sensor.pixel_to_camera(lower.at(-50)), l1 = in.sensor.pixel_to_camera(lower.at(50));
-    if (!l0 || !l1) return no_features(out, "lap: the lower plate does not triangulate");
-    const Vec3 d = (l1.point - l0.point).normalized(), e = p.ends_xyz[up];
-    const auto r = in.sensor.camera_to_pixel(l0.point + d * d.dot(e - l0.point));
-    if (!r) return no_features(out, "lap: the inner corner does not project");
-    root = *r;
     conf *= 0.8;  // inferred
   }
   if (surfaces_.returns_to(in.measured, upper, lower, edge.x(), away))
@@ -121,6 +122,47 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
   add_feature(out, FeatureName::root, root, conf);
   out.seam.uv = root;
   measure_step(in.sensor, root, upper, out);
+  return true;
+}
+
+// The step face unseen. The upper plate's silhouette: its last centre before the break
+// (over a rounded edge the stripe bends down past the line's end), E. The camera's foot
+// on the laser plane is where the plane is seen and lit from, in the plane: on the lower
+// plate's side of the face (square to the lower plate through E's foot) it sees the
+// corner, and the lower plate's stripe starts at the root (one that starts further off
+// than an edge's rounding hides: the plates are apart, not a lap); on the upper side the
+// corner is hidden and the root is E's foot (a square edge), the lower stripe starting
+// at most kMaxHidden step heights further.
+bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int up, bool step_only, Vec2& root,
+                             FrameResult& out) const noexcept {
+  const Line2& lower = p.lines[1 - up];
+  const auto l0 = in.sensor.pixel_to_camera(lower.at(-50)), l1 = in.sensor.pixel_to_camera(lower.at(50));
+  if (!l0 || !l1) return no_features(out, "lap: the lower plate does not triangulate");
+  Vec3 e = p.ends_xyz[up];
+  const std::size_t last = up == 0 ? uz(p.split[0]) : uz(p.split[1]);
+  const Vec2 tip(in.measured.u[last], in.measured.v[last]);
+  if (!step_only && std::abs(p.lines[up].distance(tip)) > kOffPlateInliers * cfg_.ransac_inlier_px)
+    if (const auto h = in.sensor.pixel_to_camera(tip)) e = h.point;
+  const Vec3 d = (l1.point - l0.point).normalized();
+  const Vec3 foot = l0.point + d * d.dot(e - l0.point), start = p.ends_xyz[1 - up];
+  const double height = (e - foot).norm();
+  const Vec3 n = in.sensor.plane().normal(), view = -n / n.squaredNorm();
+  const double towards_lower = up == 0 ? 1.0 : -1.0;  // along the lower line's direction (+u)
+  const double s = towards_lower * d.dot(start - foot);
+  const bool sees_corner = towards_lower * d.dot(view - foot) > 0;
+  // Seen from the lower side, the lower stripe starts at the corner, or past it by what
+  // an edge's rounding hides; further off, the plates are apart (a gap, a butt joint).
+  // Seen from the upper side, the edge hides the lower plate over at most kMaxHidden
+  // step heights (a view at most ~63 degrees off the plate's normal).
+  const double slack = (sees_corner ? kMaxStartSlack : kMaxHidden) * height + kStartSlackMm;
+  if (!step_only && std::abs(s) > slack)
+    return no_features(out, "lap: the lower plate starts further from the step than its edge hides (a gap, not a lap)");
+  const auto f = in.sensor.camera_to_pixel(foot);
+  if (!f) return no_features(out, "lap: the inner corner does not project");
+  // Where the lower stripe's start and E's foot agree the edge is square: the foot is
+  // the sharper of the two (the start's half-brightness point leans on the stripe's width).
+  const Vec2& lower_start = p.ends[1 - up];
+  root = sees_corner && !step_only && (lower_start - *f).norm() > kSquareEdgePx ? lower_start : *f;
   return true;
 }
 

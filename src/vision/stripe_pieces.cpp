@@ -15,6 +15,10 @@ namespace {
 
 // Sub-pixel end of a stripe piece along u: where the stripe's brightness on the
 // piece's line falls to half the piece's typical peak.
+// How far piece_end follows a lit line past the last measured centre (centres the
+// chain filter dropped next to glare), columns.
+constexpr int kMaxEndWalk = 64;
+
 double piece_end(const common::ImageView& f, const Line2& line, int from_col, int dir, double background) noexcept {
   auto amp = [&](int c) {
     if (c < 0 || c >= f.width) return 0.0;
@@ -37,7 +41,7 @@ double piece_end(const common::ImageView& f, const Line2& line, int from_col, in
     prev = amp(c - dir);
     c -= dir;
   }
-  for (int j = 0; j < 16; ++j) {
+  for (int j = 0; j < kMaxEndWalk; ++j) {
     const double next = amp(c + dir);
     if (next < half) return c + dir * (prev - half) / std::max(1e-9, prev - next);
     prev = next;
@@ -104,6 +108,7 @@ bool PieceFitter::fit(const LocatorInput& in, int left_end, int right_start, boo
     if (!l) return no_features(out, "a stripe piece beside the break cannot be fitted");
     lines[s] = *l;
   }
+  pieces.split[0] = left_end, pieces.split[1] = right_start;
   int le = left_end, rs = right_start;
   if (!step_only) {
     const double tol = 2 * cfg_.ransac_inlier_px;

@@ -26,6 +26,8 @@ private:
   bool find_step(const Polyline& measured, int& left_end, int& right_start) const noexcept;
   bool read(const LocatorInput& in, int left_end, int right_start, bool step_only, FrameResult& out) noexcept;
   bool face_line(const Polyline& measured, const StripePieces& p, Line2& face) const noexcept;
+  bool hidden_root(const LocatorInput& in, const StripePieces& p, int up, bool step_only, geometry::Vec2& root,
+                   FrameResult& out) const noexcept;
 
   FeatureSettings cfg_;
   double min_jump_px_;  // a jump without a hole that find_break takes as the break

@@ -26,7 +26,8 @@ struct StripePieces {
   // Where the left piece ends and the right one starts: image, camera frame.
   geometry::Vec2 ends[2] = {geometry::Vec2::Zero(), geometry::Vec2::Zero()};
   geometry::Vec3 ends_xyz[2] = {geometry::Vec3::Zero(), geometry::Vec3::Zero()};
-  double confidence = 0;  // from the fits' residuals
+  double confidence = 0;    // from the fits' residuals
+  int split[2] = {-1, -1};  // the break's indices in the measured centres: left piece's last, right piece's first
 };
 
 class PieceFitter {
