@@ -72,6 +72,12 @@ void measure_groove(const geometry::SensorModel& sensor, const geometry::Vec2& l
   out.width_mm = kNaN;
 }
 
+void measure_fillet_gap(const geometry::SensorModel& sensor, const geometry::Vec2& web_end, const Line2& flange,
+                        FrameResult& out) noexcept {
+  out.gap_mm = kNaN;
+  if (const auto e = sensor.pixel_to_camera(web_end)) out.gap_mm = distance_from_plate(sensor, flange, e.point);
+}
+
 void measure_step(const geometry::SensorModel& sensor, const geometry::Vec2& root, const Line2& upper_plate,
                   FrameResult& out) noexcept {
   out.gap_mm = out.mismatch_mm = out.area_mm2 = kNaN;

@@ -13,42 +13,9 @@ using geometry::Vec2;
 
 namespace {
 
-// Sub-pixel end of a stripe piece along u: where the stripe's brightness on the
-// piece's line falls to half the piece's typical peak.
 // How far piece_end follows a lit line past the last measured centre (centres the
-// chain filter dropped next to glare), columns.
+// chain filter dropped next to glare), columns or rows.
 constexpr int kMaxEndWalk = 64;
-
-double piece_end(const common::ImageView& f, const Line2& line, int from_col, int dir, double background) noexcept {
-  auto amp = [&](int c) {
-    if (c < 0 || c >= f.width) return 0.0;
-    const double v = on_line(line, c).y();
-    const int r0 = static_cast<int>(std::lround(v));
-    double best = 0;
-    for (int r = std::max(0, r0 - 2); r <= std::min(f.height - 1, r0 + 2); ++r)
-      best = std::max(best, f.at(r, c) - background);  // the current frame: (20) erodes a moving end
-    return best;
-  };
-  double ref[9];
-  int k = 0;
-  for (int j = 1; j <= 9; ++j) ref[k++] = amp(from_col - dir * j);
-  std::nth_element(ref, ref + 4, ref + 9);
-  const double half = 0.5 * ref[4];
-  double prev = amp(from_col);
-  int c = from_col;
-  if (prev < half) {  // the last measured column is already dim: look back
-    while (std::abs(c - from_col) < 8 && amp(c - dir) < half) c -= dir;
-    prev = amp(c - dir);
-    c -= dir;
-  }
-  for (int j = 0; j < kMaxEndWalk; ++j) {
-    const double next = amp(c + dir);
-    if (next < half) return c + dir * (prev - half) / std::max(1e-9, prev - next);
-    prev = next;
-    c += dir;
-  }
-  return c;
-}
 
 // From index `from` outwards (dir -1: towards lower indices), the first centre that
 // starts a run of kInnerRun centres on `line`, within [lo, hi]: where a piece really
@@ -67,6 +34,44 @@ int inner_end(const Polyline& m, const Line2& line, int from, int dir, int lo, i
 }
 
 }  // namespace
+
+Vec2 piece_end(const common::ImageView& f, const Line2& line, const Vec2& from, int dir, double background) noexcept {
+  // A steep line is walked row by row and sampled across along the row.
+  const bool steep = std::abs(line.dir.y()) > std::abs(line.dir.x());
+  const int step = steep ? (line.dir.y() > 0 ? dir : -dir) : dir;
+  auto at = [&](double k) {
+    return steep ? Vec2(line.point.x() + (k - line.point.y()) * line.dir.x() / line.dir.y(), k) : on_line(line, k);
+  };
+  auto amp = [&](int k) {
+    if (k < 0 || k >= (steep ? f.height : f.width)) return 0.0;
+    const Vec2 p = at(k);
+    const int a0 = static_cast<int>(std::lround(steep ? p.x() : p.y())), lim = (steep ? f.width : f.height) - 1;
+    double best = 0;
+    for (int a = std::max(0, a0 - 2); a <= std::min(lim, a0 + 2); ++a)  // the current frame: (20) erodes a moving end
+      best = std::max(best, (steep ? f.at(k, a) : f.at(a, k)) - background);
+    return best;
+  };
+  const int start = static_cast<int>(steep ? from.y() : from.x());
+  double ref[9];
+  int n = 0;
+  for (int j = 1; j <= 9; ++j) ref[n++] = amp(start - step * j);
+  std::nth_element(ref, ref + 4, ref + 9);
+  const double half = 0.5 * ref[4];
+  double prev = amp(start);
+  int k = start;
+  if (prev < half) {  // the last measured centre is already dim: look back
+    while (std::abs(k - start) < 8 && amp(k - step) < half) k -= step;
+    prev = amp(k - step);
+    k -= step;
+  }
+  for (int j = 0; j < kMaxEndWalk; ++j) {
+    const double next = amp(k + step);
+    if (next < half) return at(k + step * (prev - half) / std::max(1e-9, prev - next));
+    prev = next;
+    k += step;
+  }
+  return at(k);
+}
 
 bool find_break(const Polyline& measured, const FeatureSettings& config, double min_jump_px, int& left_end,
                 int& right_start) noexcept {
@@ -117,10 +122,9 @@ bool PieceFitter::fit(const LocatorInput& in, int left_end, int right_start, boo
     rs = inner_end(in.measured, lines[1], rs, +1, le + 1, n - 1, tol);
   }
   const double ul = u[uz(le)], ur = u[uz(rs)];
-  pieces.ends[0] =
-      on_line(lines[0], step_only ? ul : piece_end(in.frame, lines[0], static_cast<int>(ul), +1, in.background));
-  pieces.ends[1] =
-      on_line(lines[1], step_only ? ur : piece_end(in.frame, lines[1], static_cast<int>(ur), -1, in.background));
+  const Vec2 el = on_line(lines[0], ul), er = on_line(lines[1], ur);
+  pieces.ends[0] = step_only ? el : piece_end(in.frame, lines[0], el, +1, in.background);
+  pieces.ends[1] = step_only ? er : piece_end(in.frame, lines[1], er, -1, in.background);
   pieces.confidence = 1.0 / (1.0 + (lines[0].rms + lines[1].rms) / cfg_.ransac_inlier_px);
   out.main_line = lines[0].inliers >= lines[1].inliers ? lines[0] : lines[1];
   out.has_main_line = true;

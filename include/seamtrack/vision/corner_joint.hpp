@@ -3,7 +3,9 @@
 // explained by two straight plates (two_line_score at least kMinTwoLineScore; nearest
 // desired_uv when set) that bends the right way, refined to the plates' intersection.
 // Refused: the wrong bend, an included angle outside the family's range, a stripe that
-// turns back parallel to one plate beyond the other (a raised block's corner).
+// turns back parallel to one plate beyond the other (a raised block's corner), plates
+// shorter than half a window or ending far from the corner (a spatter streak, a
+// reflection: the corner off the stripe).
 #pragma once
 
 #include <numbers>
@@ -28,6 +30,15 @@ struct CornerFamily {
   const char* bad_angle;
   const char* block;
 };
+
+// A plate's centre: within this many inlier widths of its line.
+inline constexpr double kPlateCentreInliers = 2.0;
+
+// The centre of plate s (lines[s], 0 the left one) nearest the corner: within tol of its
+// line, beyond tol of the other's, on its side of the corner. Its distance from the
+// corner (infinity when there is none), the centre in tip.
+double plate_reach(const Polyline& measured, const Line2* lines, int s, const geometry::Vec2& corner, double tol,
+                   geometry::Vec2& tip) noexcept;
 
 class CornerJoint {
 public:

@@ -16,6 +16,10 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
+  void measure_gap(const LocatorInput& in, const geometry::Vec2& root, const Line2* lines,
+                   FrameResult& out) const noexcept;
+
+  FeatureSettings cfg_;
   CornerJoint corner_;
 };
 

@@ -39,6 +39,10 @@ void measure_groove(const geometry::SensorModel& sensor, const GrooveOutline& gr
 void measure_groove(const geometry::SensorModel& sensor, const geometry::Vec2& left, const geometry::Vec2& right,
                     const Line2& left_plate, const Polyline& measured, FrameResult& out) noexcept;
 
+// A fillet's gap: the web's end's distance from the flange's 3-D line.
+void measure_fillet_gap(const geometry::SensorModel& sensor, const geometry::Vec2& web_end, const Line2& flange,
+                        FrameResult& out) noexcept;
+
 // A step (lap): mismatch = the root's distance from the upper plate's 3-D line (the
 // step height, positive whichever side the upper plate is on); no gap, no area.
 void measure_step(const geometry::SensorModel& sensor, const geometry::Vec2& root, const Line2& upper_plate,

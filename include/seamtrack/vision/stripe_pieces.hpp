@@ -21,6 +21,12 @@ inline constexpr double kHolesOnly = std::numeric_limits<double>::infinity();
 bool find_break(const Polyline& measured, const FeatureSettings& config, double min_jump_px, int& left_end,
                 int& right_start) noexcept;
 
+// Where the stripe on `line` ends, from its point `from` going dir (+1: towards +u):
+// column by column (row by row on a steep line), where the brightness across the line
+// (within 2 px, on the current frame) falls to half the piece's typical peak.
+geometry::Vec2 piece_end(const common::ImageView& frame, const Line2& line, const geometry::Vec2& from, int dir,
+                         double background) noexcept;
+
 struct StripePieces {
   Line2 lines[2];  // left, right piece (image)
   // Where the left piece ends and the right one starts: image, camera frame.
