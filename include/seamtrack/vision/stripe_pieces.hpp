@@ -21,12 +21,19 @@ inline constexpr double kHolesOnly = std::numeric_limits<double>::infinity();
 bool find_break(const Polyline& measured, const FeatureSettings& config, double min_jump_px, int& left_end,
                 int& right_start) noexcept;
 
+// Where the stripe on `line` ends, from its point `from` going dir (+1: towards +u):
+// column by column (row by row on a steep line), where the brightness across the line
+// (within 2 px, on the current frame) falls to half the piece's typical peak.
+geometry::Vec2 piece_end(const common::ImageView& frame, const Line2& line, const geometry::Vec2& from, int dir,
+                         double background) noexcept;
+
 struct StripePieces {
   Line2 lines[2];  // left, right piece (image)
   // Where the left piece ends and the right one starts: image, camera frame.
   geometry::Vec2 ends[2] = {geometry::Vec2::Zero(), geometry::Vec2::Zero()};
   geometry::Vec3 ends_xyz[2] = {geometry::Vec3::Zero(), geometry::Vec3::Zero()};
-  double confidence = 0;  // from the fits' residuals
+  double confidence = 0;    // from the fits' residuals
+  int split[2] = {-1, -1};  // the break's indices in the measured centres: left piece's last, right piece's first
 };
 
 class PieceFitter {
