@@ -25,9 +25,10 @@ inline bool lit_over_joint(const sim::GroundTruth& gt) {
   return true;
 }
 
-// The frame has a seam the extractor should find: defined, in the image, stripe lit over the joint.
+// The frame has a seam the extractor should find: defined, in the image, every point it is
+// built from seen (no dropout, no arc glare there: `joint_visible`) and the stripe lit over the joint.
 inline bool seam_visible(const sim::GroundTruth& gt) {
-  return gt.seam_point.defined && gt.seam_point.in_image && lit_over_joint(gt);
+  return gt.seam_point.defined && gt.seam_point.in_image && gt.joint_visible && lit_over_joint(gt);
 }
 
 }  // namespace seamtrack::test
