@@ -76,7 +76,15 @@ void score(const Frame& f, const vision::FrameResult& r, Score& s, EvalReport& r
   ++s.frames;
   const auto& sp = f.truth.seam_point;
   if (!seam_visible(f.truth)) {
-    s.false_ok += r.ok();
+    // A point the camera cannot see (a hidden lap root, a bevel end behind its square
+    // face, a dropout) may still be inferred: ok there is right within 1 px, else false.
+    if (!r.ok()) return;
+    const bool right = sp.defined && sp.in_image && (r.seam.uv - sp.pixel).norm() <= 1.0;
+    s.inferred += right;
+    s.false_ok += !right;
+    if (verbose && !right)
+      std::printf("  %s: ok on a frame whose seam is not visible, (%.1f, %.1f)\n", label.c_str(), r.seam.uv.x(),
+                  r.seam.uv.y());
     return;
   }
   ++s.visible;
@@ -151,7 +159,7 @@ std::optional<sim::JointType> sim_joint_named(std::string_view name) {
 
 void Score::add(const Score& o) {
   frames += o.frames, visible += o.visible, detected += o.detected, within_1px += o.within_1px;
-  false_ok += o.false_ok;
+  false_ok += o.false_ok, inferred += o.inferred;
   error_px.insert(error_px.end(), o.error_px.begin(), o.error_px.end());
   sum2_mm += o.sum2_mm;
   sum2_gap += o.sum2_gap, sum2_mismatch += o.sum2_mismatch, sum2_area_rel += o.sum2_area_rel;
@@ -280,16 +288,17 @@ EvalReport evaluate(const EvalOptions& o) {
 namespace {
 
 void header(std::FILE* out, const char* first) {
-  std::fprintf(out,
-               "| %s | frames | visible | detected | ok within 1 px | RMS px | p95 px | max px | RMS mm | false ok |\n"
-               "|---|---|---|---|---|---|---|---|---|---|\n",
-               first);
+  std::fprintf(
+      out,
+      "| %s | frames | visible | detected | ok within 1 px | RMS px | p95 px | max px | RMS mm | inferred | false ok "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+      first);
 }
 
 void row(std::FILE* out, const std::string& label, const Score& s) {
-  std::fprintf(out, "| %s | %d | %d | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.4f | %d |\n", label.c_str(), s.frames,
-               s.visible, 100 * s.detection(), 100 * s.ok_within_1px(), s.rms_px(), s.p95_px(), s.max_px(), s.rms_mm(),
-               s.false_ok);
+  std::fprintf(out, "| %s | %d | %d | %.1f %% | %.1f %% | %.3f | %.3f | %.3f | %.4f | %d | %d |\n", label.c_str(),
+               s.frames, s.visible, 100 * s.detection(), 100 * s.ok_within_1px(), s.rms_px(), s.p95_px(), s.max_px(),
+               s.rms_mm(), s.inferred, s.false_ok);
 }
 
 double rms(double sum2, int n) { return n ? std::sqrt(sum2 / n) : NAN; }

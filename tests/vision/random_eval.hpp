@@ -35,7 +35,8 @@ struct Score {
   int visible = 0;   // the seam is in the image and the stripe lit over the joint
   int detected = 0;  // visible and ok
   int within_1px = 0;
-  int false_ok = 0;  // ok on a frame with no visible seam (or no joint)
+  int inferred = 0;  // ok within 1 px on a frame whose seam is not visible (a hidden root inferred)
+  int false_ok = 0;  // ok on a frame with no visible seam (or no joint), and not within 1 px
   std::vector<double> error_px;
   double sum2_mm = 0;
   // Measurements on ok frames where the truth defines them: sums of squared errors.
