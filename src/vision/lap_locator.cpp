@@ -88,6 +88,18 @@ bool LapLocator::face_line(const Polyline& measured, const StripePieces& p, Line
   return true;
 }
 
+// The face's corners with the plates, within the pieces' ends' span (a line through a
+// rounded edge and the blur of a wide stripe's corner meets the plates far outside it).
+bool LapLocator::face_meets(const StripePieces& p, const Line2& face, int up, Vec2& root, Vec2& edge) const noexcept {
+  const auto r = intersect(face, p.lines[1 - up]), e = intersect(face, p.lines[up]);
+  if (!r || !e) return false;
+  const double slack = cfg_.corner_exclusion_px;
+  const double u0 = std::min(p.ends[0].x(), p.ends[1].x()) - slack, u1 = std::max(p.ends[0].x(), p.ends[1].x()) + slack;
+  if (r->x() < u0 || r->x() > u1 || e->x() < u0 || e->x() > u1) return false;
+  root = *r, edge = *e;
+  return true;
+}
+
 bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, bool step_only,
                       FrameResult& out) noexcept {
   StripePieces p;
@@ -103,10 +115,7 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
   Vec2 edge = p.ends[up], root;
   double conf = p.confidence;
   Line2 face;
-  if (!step_only && face_line(in.measured, p, face)) {
-    const auto r = intersect(face, lower), e = intersect(face, upper);
-    if (!r || !e) return no_features(out, "lap: the step face does not meet the plates");
-    root = *r, edge = *e;
+  if (!step_only && face_line(in.measured, p, face) && face_meets(p, face, up, root, edge)) {
   } else if (!hidden_root(in, p, up, step_only, root, out)) {
     return false;
   } else {

@@ -26,6 +26,8 @@ private:
   bool find_step(const Polyline& measured, int& left_end, int& right_start) const noexcept;
   bool read(const LocatorInput& in, int left_end, int right_start, bool step_only, FrameResult& out) noexcept;
   bool face_line(const Polyline& measured, const StripePieces& p, Line2& face) const noexcept;
+  bool face_meets(const StripePieces& p, const Line2& face, int up, geometry::Vec2& root,
+                  geometry::Vec2& edge) const noexcept;
   bool hidden_root(const LocatorInput& in, const StripePieces& p, int up, bool step_only, geometry::Vec2& root,
                    FrameResult& out) const noexcept;
 
