@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
 
 namespace seamtrack::vision {
@@ -16,6 +17,8 @@ constexpr double kClosedMinGrey = 6.0;   // ... and at least this many grey leve
 constexpr int kPeakRows = 2;             // a column's stripe peak: within this many rows of the line
 constexpr int kSurroundRows = 6;         // its surroundings: this many rows off the line
 constexpr int kReferenceColumns = 9;     // the plate's light: median over this many columns before the end
+constexpr int kMaxDarkLinePoints = 8;    // find_dark_line: the dip at most this many centres each side of its deepest
+constexpr int kDarkLineAround = 8;       // find_dark_line: the light around it from this many centres each side
 constexpr double kMaxGapMm = 6;          // twice the catalogue's widest gap: wider is stripe missing, not a gap
 constexpr double kMaxClosedLineMm = 1;   // a closed seam's dark line: at most this wide ...
 constexpr double kClosedLitShare = 0.8;  // ... with its faint stripe on the plates' line in this share of it
@@ -68,9 +71,48 @@ bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p
   return lit >= kClosedLitShare * n;
 }
 
+// A closed seam whose dark line leaves no hole in the centres: the deepest dip of the
+// stripe's light along its centres, below half the light around it, at most
+// kMaxDarkLinePoints wide; the pieces split around it.
+bool ButtLocator::find_dark_line(const LocatorInput& in, int& left_end, int& right_start) const noexcept {
+  const std::size_t n = in.measured.size;
+  if (static_cast<int>(n) < 2 * cfg_.min_segment_points + 1) return false;
+  auto light = [&](std::size_t i) {
+    const int c = static_cast<int>(std::lround(in.measured.u[i])), r0 = static_cast<int>(std::lround(in.measured.v[i]));
+    double best = 0;
+    for (int r = std::max(0, r0 - kPeakRows); r <= std::min(in.frame.height - 1, r0 + kPeakRows); ++r)
+      best = std::max(best, in.frame.at(r, c) - in.background);
+    return best;
+  };
+  std::size_t dip = 0;
+  double lowest = 1e300;
+  for (std::size_t i = uz(cfg_.min_segment_points); i + uz(cfg_.min_segment_points) < n; ++i)
+    if (const double a = light(i); a < lowest) lowest = a, dip = i;
+  // The light around the dip: the median of kDarkLineAround points each side, beyond the line.
+  double around[2 * kDarkLineAround];
+  int m = 0;
+  for (int k = 1; k <= kDarkLineAround; ++k) {
+    const auto lo = static_cast<std::ptrdiff_t>(dip) - kMaxDarkLinePoints - k;
+    const std::size_t hi = dip + uz(kMaxDarkLinePoints + k);
+    if (lo >= 0) around[m++] = light(uz(lo));
+    if (hi < n) around[m++] = light(hi);
+  }
+  if (m < kDarkLineAround) return false;
+  std::nth_element(around, around + m / 2, around + m);
+  const double half = 0.5 * around[m / 2];
+  if (lowest >= half) return false;
+  std::size_t a = dip, b = dip;
+  while (a > 0 && dip - a < uz(kMaxDarkLinePoints) && light(a - 1) < half) --a;
+  while (b + 1 < n && b - dip < uz(kMaxDarkLinePoints) && light(b + 1) < half) ++b;
+  if (a == 0 || b + 1 >= n || light(a - 1) < half || light(b + 1) < half) return false;  // wider than a line
+  left_end = static_cast<int>(a) - 1, right_start = static_cast<int>(b) + 1;
+  return true;
+}
+
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
-  if (!find_break(in.measured, cfg_, kHolesOnly, le, rs)) return no_features(out, "butt: no gap in the stripe");
+  if (!find_break(in.measured, cfg_, kHolesOnly, le, rs) && !find_dark_line(in, le, rs))
+    return no_features(out, "butt: no gap in the stripe");
   StripePieces p;
   if (!pieces_.fit(in, le, rs, false, p, out)) return false;
   Vec2 a = p.ends[0], b = p.ends[1];

@@ -1,5 +1,6 @@
 // Butt joint: the widest hole in the stripe is the gap (a jump without a hole is a
-// step, not a gap). The plates' pieces beside it are fitted; each ends where its
+// step, not a gap), else a narrow dip of the stripe's light (a closed seam's dark line
+// that left no hole). The plates' pieces beside it are fitted; each ends where its
 // brightness along its line falls to half (an open gap is dark; a lit bottom, a backing
 // seen through the gap, lies beyond both plates' lines and is passed over). Where a
 // faint stripe still runs along the plates' line through a hole at most 1 mm wide, the
@@ -22,6 +23,7 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
+  bool find_dark_line(const LocatorInput& in, int& left_end, int& right_start) const noexcept;
   bool rises_between(const LocatorInput& in, const StripePieces& p) const noexcept;
   bool lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept;
 
