@@ -44,7 +44,6 @@ bool ButtLocator::rises_between(const LocatorInput& in, const StripePieces& p) c
 // cancels): a closed seam's dark line, not an open gap.
 bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept {
   const common::ImageView& f = in.frame;
-  if ((p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm) return false;
   // A column's peak above its surroundings, where the peak is on the line (a reflection
   // or a spatter streak crossing the hole is not).
   auto peak = [&](int c, double v) {
@@ -127,7 +126,11 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   if (surfaces_.returns_to(in.measured, p.lines[1], p.lines[0], b.x(), +1) ||
       surfaces_.returns_to(in.measured, p.lines[0], p.lines[1], a.x(), -1))
     return no_features(out, "butt: the stripe steps back to the other plate's surface (a raised block, not a butt)");
+  // Light running on along the plates' line through the hole: a closed seam's dark line
+  // when thin, else a dark band of surface (dirt, oxide): an open gap is dark there.
   const bool closed = lit_along_plates(in, p);
+  if (closed && (p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm)
+    return no_features(out, "butt: the stripe runs on dimly through the hole (a dark band of surface, not a gap)");
   geometry::Vec3 xa = p.ends_xyz[0], xb = p.ends_xyz[1];
   if (closed) {  // both edges at the dark line's centre
     const double uc = 0.5 * (a.x() + b.x());

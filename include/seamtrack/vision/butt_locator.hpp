@@ -4,7 +4,8 @@
 // brightness along its line falls to half (an open gap is dark; a lit bottom, a backing
 // seen through the gap, lies beyond both plates' lines and is passed over). Where a
 // faint stripe still runs along the plates' line through a hole at most 1 mm wide, the
-// seam is closed (a dark line, gap 0) and both edges are at the line's centre. The seam point is the
+// seam is closed (a dark line, gap 0) and both edges are at the line's centre; through a
+// wider hole it is a dark band of surface (dirt), not a gap: refused. The seam point is the
 // edges' 3-D midpoint, projected. Refused: pieces more than 6 mm apart, a stripe that
 // rises between the plates or steps back to the other plate's surface beyond one (a
 // raised block).
