@@ -14,9 +14,9 @@ constexpr double kMinPlateShare = 0.5;   // a plate's line: at least this share 
 constexpr double kMaxReachPlates = 3.0;  // the farther plate's centres: within this many of those lengths of the corner
 }  // namespace
 
-double plate_reach(const Polyline& measured, const Line2* lines, int s, const Vec2& corner, double tol,
-                   Vec2& tip) noexcept {
-  double best = std::numeric_limits<double>::infinity();
+double plate_reach(const Polyline& measured, const Line2* lines, int s, const Vec2& corner, double tol, Vec2& tip,
+                   double* extent) noexcept {
+  double best = std::numeric_limits<double>::infinity(), far = 0;
   tip = corner;
   for (std::size_t i = 0; i < measured.size; ++i) {
     const Vec2 q(measured.u[i], measured.v[i]);
@@ -24,7 +24,9 @@ double plate_reach(const Polyline& measured, const Line2* lines, int s, const Ve
     if (side <= 0 || std::abs(lines[s].distance(q)) > tol || std::abs(lines[1 - s].distance(q)) <= tol) continue;
     const double d = (q - corner).norm();
     if (d < best) best = d, tip = q;
+    far = std::max(far, d);
   }
+  if (extent) *extent = std::isfinite(best) ? far - best : 0;
   return best;
 }
 
@@ -61,15 +63,17 @@ bool CornerJoint::locate(const LocatorInput& in, const CornerFamily& family, Cor
   corner.u = rc.uv.x(), corner.uv = rc.uv;
   if (!refiner_.refine(in.measured, &corner, 1, lines)) return no_features(out, "a plate is too short to fit");
   if (sign * depth(in, corner.uv, lines[0], lines[1]) <= 0) return no_features(out, family.wrong_bend);
-  // Plates, not a spatter streak or a glint: each side's line holds half a window of centres.
+  // Plates, not a spatter streak or a glint: each side's centres on its line span half a
+  // window (px along the line: a steep plate has few columns); one plate reaches the
+  // corner, the other within a window and a half (a curved member leaves its line before
+  // the corner).
   const double plate = kMinPlateShare * kCornerWindowArms * cfg_.d2_step_px;
-  if (lines[0].inliers < plate || lines[1].inliers < plate) return no_features(out, family.no_corner);
-  Vec2 tip;
   const double tol = kPlateCentreInliers * cfg_.ransac_inlier_px;
-  // One plate reaches the corner, the other within a window and a half (a curved member
-  // leaves its line before the corner).
-  const double r0 = plate_reach(in.measured, lines, 0, corner.uv, tol, tip),
-               r1 = plate_reach(in.measured, lines, 1, corner.uv, tol, tip);
+  Vec2 tip;
+  double e0 = 0, e1 = 0;
+  const double r0 = plate_reach(in.measured, lines, 0, corner.uv, tol, tip, &e0),
+               r1 = plate_reach(in.measured, lines, 1, corner.uv, tol, tip, &e1);
+  if (e0 < plate || e1 < plate) return no_features(out, "the corner's plates are too short (a streak or a glint)");
   if (std::min(r0, r1) > plate || std::max(r0, r1) > kMaxReachPlates * plate)
     return no_features(out, "the corner lies off the stripe (a plate ends far from it)");
   // The included angle in 3-D, between the plates' directions away from the corner.

@@ -10,7 +10,7 @@ namespace seamtrack::vision {
 using geometry::Vec2;
 
 namespace {
-constexpr double kReachesCornerPx = 4.0;  // measure_gap: a web whose centres come this close to the root: no gap
+constexpr double kCornerBlurPx = 2.0;  // measure_gap: the stripe's blur at the root, px
 constexpr CornerFamily kFillet{Bend::concave,
                                30 * kDegree,
                                165 * kDegree,
@@ -35,8 +35,8 @@ bool FilletLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
 
 // The web: the plate whose centres stop short of the corner (with a gap its end stands
 // off the flange, which runs on under it). Its end, where its brightness falls to half
-// towards the corner, above the flange's 3-D line is the gap; 0 when the web's centres
-// reach the corner.
+// towards the corner, above the flange's 3-D line is the gap; 0 when it ends within the
+// stripe's blur of the flange's line or past it.
 void FilletLocator::measure_gap(const LocatorInput& in, const Vec2& root, const Line2* lines,
                                 FrameResult& out) const noexcept {
   const double tol = kPlateCentreInliers * cfg_.ransac_inlier_px;
@@ -44,11 +44,15 @@ void FilletLocator::measure_gap(const LocatorInput& in, const Vec2& root, const 
   const double reach[2] = {plate_reach(in.measured, lines, 0, root, tol, tip[0]),
                            plate_reach(in.measured, lines, 1, root, tol, tip[1])};
   const int web = reach[0] > reach[1] ? 0 : 1;
-  if (reach[web] <= kReachesCornerPx) {
+  const Line2 &w = lines[web], &flange = lines[1 - web];
+  const Vec2 end = piece_end(in.frame, w, w.foot(tip[web]), web == 0 ? 1 : -1, in.background);
+  // Its height above the flange's line towards the web: without a gap the web's light runs
+  // on into the flange's stripe and ends at or past the root.
+  const double towards_web = flange.distance(w.foot(tip[web])) > 0 ? 1.0 : -1.0;
+  if (towards_web * flange.distance(end) <= kCornerBlurPx) {
     out.gap_mm = 0;
     return;
   }
-  const Vec2 end = piece_end(in.frame, lines[web], lines[web].foot(tip[web]), web == 0 ? 1 : -1, in.background);
   measure_fillet_gap(in.sensor, end, lines[1 - web], out);
 }
 

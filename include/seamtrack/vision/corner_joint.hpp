@@ -36,9 +36,10 @@ inline constexpr double kPlateCentreInliers = 2.0;
 
 // The centre of plate s (lines[s], 0 the left one) nearest the corner: within tol of its
 // line, beyond tol of the other's, on its side of the corner. Its distance from the
-// corner (infinity when there is none), the centre in tip.
+// corner (infinity when there is none), the centre in tip; extent, when given, receives
+// how far such centres run on beyond it, px.
 double plate_reach(const Polyline& measured, const Line2* lines, int s, const geometry::Vec2& corner, double tol,
-                   geometry::Vec2& tip) noexcept;
+                   geometry::Vec2& tip, double* extent = nullptr) noexcept;
 
 class CornerJoint {
 public:
