@@ -65,8 +65,9 @@ bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p
   int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
   if (c1 < c0) c0 = c1 = static_cast<int>(std::lround(0.5 * (p.ends[0].x() + p.ends[1].x())));
   int lit = 0, n = 0;
-  for (int c = c0; c <= c1; ++c, ++n)
-    lit += peak(c, 0.5 * (on_line(p.lines[0], c).y() + on_line(p.lines[1], c).y())) >= need;
+  // On each plate's own line up to the hole's middle (a closed seam with high-low steps there).
+  const double mid = 0.5 * (p.ends[0].x() + p.ends[1].x());
+  for (int c = c0; c <= c1; ++c, ++n) lit += peak(c, on_line(p.lines[c < mid ? 0 : 1], c).y()) >= need;
   return lit >= kClosedLitShare * n;
 }
 
