@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
 
 namespace seamtrack::vision {
@@ -16,6 +17,8 @@ constexpr double kClosedMinGrey = 6.0;   // ... and at least this many grey leve
 constexpr int kPeakRows = 2;             // a column's stripe peak: within this many rows of the line
 constexpr int kSurroundRows = 6;         // its surroundings: this many rows off the line
 constexpr int kReferenceColumns = 9;     // the plate's light: median over this many columns before the end
+constexpr int kMaxDarkLinePoints = 8;    // find_dark_line: the dip at most this many centres each side of its deepest
+constexpr int kDarkLineAround = 8;       // find_dark_line: the light around it from this many centres each side
 constexpr double kMaxGapMm = 6;          // twice the catalogue's widest gap: wider is stripe missing, not a gap
 constexpr double kMaxClosedLineMm = 1;   // a closed seam's dark line: at most this wide ...
 constexpr double kClosedLitShare = 0.8;  // ... with its faint stripe on the plates' line in this share of it
@@ -41,7 +44,6 @@ bool ButtLocator::rises_between(const LocatorInput& in, const StripePieces& p) c
 // cancels): a closed seam's dark line, not an open gap.
 bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept {
   const common::ImageView& f = in.frame;
-  if ((p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm) return false;
   // A column's peak above its surroundings, where the peak is on the line (a reflection
   // or a spatter streak crossing the hole is not).
   auto peak = [&](int c, double v) {
@@ -63,14 +65,54 @@ bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p
   int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
   if (c1 < c0) c0 = c1 = static_cast<int>(std::lround(0.5 * (p.ends[0].x() + p.ends[1].x())));
   int lit = 0, n = 0;
-  for (int c = c0; c <= c1; ++c, ++n)
-    lit += peak(c, 0.5 * (on_line(p.lines[0], c).y() + on_line(p.lines[1], c).y())) >= need;
+  // On each plate's own line up to the hole's middle (a closed seam with high-low steps there).
+  const double mid = 0.5 * (p.ends[0].x() + p.ends[1].x());
+  for (int c = c0; c <= c1; ++c, ++n) lit += peak(c, on_line(p.lines[c < mid ? 0 : 1], c).y()) >= need;
   return lit >= kClosedLitShare * n;
+}
+
+// A closed seam whose dark line leaves no hole in the centres: the deepest dip of the
+// stripe's light along its centres, below half the light around it, at most
+// kMaxDarkLinePoints wide; the pieces split around it.
+bool ButtLocator::find_dark_line(const LocatorInput& in, int& left_end, int& right_start) const noexcept {
+  const std::size_t n = in.measured.size;
+  if (static_cast<int>(n) < 2 * cfg_.min_segment_points + 1) return false;
+  auto light = [&](std::size_t i) {
+    const int c = static_cast<int>(std::lround(in.measured.u[i])), r0 = static_cast<int>(std::lround(in.measured.v[i]));
+    double best = 0;
+    for (int r = std::max(0, r0 - kPeakRows); r <= std::min(in.frame.height - 1, r0 + kPeakRows); ++r)
+      best = std::max(best, in.frame.at(r, c) - in.background);
+    return best;
+  };
+  std::size_t dip = 0;
+  double lowest = 1e300;
+  for (std::size_t i = uz(cfg_.min_segment_points); i + uz(cfg_.min_segment_points) < n; ++i)
+    if (const double a = light(i); a < lowest) lowest = a, dip = i;
+  // The light around the dip: the median of kDarkLineAround points each side, beyond the line.
+  double around[2 * kDarkLineAround];
+  int m = 0;
+  for (int k = 1; k <= kDarkLineAround; ++k) {
+    const auto lo = static_cast<std::ptrdiff_t>(dip) - kMaxDarkLinePoints - k;
+    const std::size_t hi = dip + uz(kMaxDarkLinePoints + k);
+    if (lo >= 0) around[m++] = light(uz(lo));
+    if (hi < n) around[m++] = light(hi);
+  }
+  if (m < kDarkLineAround) return false;
+  std::nth_element(around, around + m / 2, around + m);
+  const double half = 0.5 * around[m / 2];
+  if (lowest >= half) return false;
+  std::size_t a = dip, b = dip;
+  while (a > 0 && dip - a < uz(kMaxDarkLinePoints) && light(a - 1) < half) --a;
+  while (b + 1 < n && b - dip < uz(kMaxDarkLinePoints) && light(b + 1) < half) ++b;
+  if (a == 0 || b + 1 >= n || light(a - 1) < half || light(b + 1) < half) return false;  // wider than a line
+  left_end = static_cast<int>(a) - 1, right_start = static_cast<int>(b) + 1;
+  return true;
 }
 
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
-  if (!find_break(in.measured, cfg_, kHolesOnly, le, rs)) return no_features(out, "butt: no gap in the stripe");
+  if (!find_break(in.measured, cfg_, kHolesOnly, le, rs) && !find_dark_line(in, le, rs))
+    return no_features(out, "butt: no gap in the stripe");
   StripePieces p;
   if (!pieces_.fit(in, le, rs, false, p, out)) return false;
   Vec2 a = p.ends[0], b = p.ends[1];
@@ -85,7 +127,11 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   if (surfaces_.returns_to(in.measured, p.lines[1], p.lines[0], b.x(), +1) ||
       surfaces_.returns_to(in.measured, p.lines[0], p.lines[1], a.x(), -1))
     return no_features(out, "butt: the stripe steps back to the other plate's surface (a raised block, not a butt)");
+  // Light running on along the plates' line through the hole: a closed seam's dark line
+  // when thin, else a dark band of surface (dirt, oxide): an open gap is dark there.
   const bool closed = lit_along_plates(in, p);
+  if (closed && (p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm)
+    return no_features(out, "butt: the stripe runs on dimly through the hole (a dark band of surface, not a gap)");
   geometry::Vec3 xa = p.ends_xyz[0], xb = p.ends_xyz[1];
   if (closed) {  // both edges at the dark line's centre
     const double uc = 0.5 * (a.x() + b.x());
