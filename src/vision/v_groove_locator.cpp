@@ -20,6 +20,27 @@ constexpr double kMinScannedRootConfidence = 0.25;
 // joining the top edges (a 100 deg V's walls are 40 deg, a U's near 90).
 constexpr GrooveLimits kVGrooveLimits{0.5, 50.0, 15 * kRadPerDegree, 100 * kRadPerDegree};
 
+// Straight walls: at least this share of the centres between the edges and the root
+// lie on the walls' lines (V-grooves 0.73-0.99, U-grooves 0.33-0.70 on random scenes;
+// wide stripes round the corners).
+constexpr double kMinWallShare = 0.75;
+
+// The share of centres on the walls (within two RANSAC inlier widths of lines[1] left
+// of the apex, lines[2] right of it), corners excluded.
+double wall_share(const Polyline& measured, const Line2* lines, double u_left, double u_apex, double u_right,
+                  const FeatureSettings& cfg) noexcept {
+  const double excl = cfg.corner_exclusion_px;
+  int on = 0, all = 0;
+  for (std::size_t i = 0; i < measured.size; ++i) {
+    const Vec2 p(measured.u[i], measured.v[i]);
+    const bool left = p.x() > u_left + excl && p.x() < u_apex - excl;
+    if (!left && !(p.x() > u_apex + excl && p.x() < u_right - excl)) continue;
+    ++all;
+    on += std::abs(lines[left ? 1 : 2].distance(p)) <= 2 * cfg.ransac_inlier_px;
+  }
+  return all > 0 ? static_cast<double>(on) / all : 0.0;
+}
+
 const char* v_groove_fault(GrooveFault f) noexcept {
   switch (f) {
     case GrooveFault::none: return "";
@@ -92,6 +113,9 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
     if (!mid) return no_features(out, "v-groove: the root opening's ends miss the laser plane");
     seam = *mid;
   }
+  // Straight walls: their lines explain the groove's centres (a rounded root's arc does not).
+  if (wall_share(in.measured, lines, corners[0].uv.x(), apex.x(), corners[2].uv.x(), cfg) < kMinWallShare)
+    return no_features(out, "v-groove: the walls are not straight down to the root (a rounded root)");
   const GrooveOutline outline{corners[0].uv, ends[0], ends[1], corners[2].uv};
   const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
   if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
@@ -106,7 +130,7 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
 }  // namespace
 
 VGrooveLocator::VGrooveLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), refiner_(config.features, width), bevel_(config, width) {}
+    : cfg_(config.features), refiner_(config.features, width), u_groove_(config, width), bevel_(config, width) {}
 
 bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;
@@ -125,12 +149,20 @@ bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
     int& side = cd.uv.x() < rc.uv.x() ? left : right;
     if (side < 0 || std::abs(cd.d2) > std::abs(cs.items[uz(side)].d2)) side = static_cast<int>(i);
   }
+  // A rounded root (U): its turning points lie where the walls bend into the arc.
   const char* why = "";
-  if ((left < 0 || right < 0) && bevel_.read(in, rc, out, why)) return true;
-  if (left < 0 || right < 0)
-    return scanned_root(in, left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root",
-                        out);
-  return from_corners(in, refiner_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out);
+  if (left >= 0 && right >= 0) {
+    if (from_corners(in, refiner_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out)) return true;
+    const char* v_why = out.reason;
+    out.feature_count = 0;
+    if (!u_groove_.read(in, out, why)) {
+      return no_features(out, v_why);
+    }
+    out.status = Status::ok, out.reason = "";
+    return true;
+  }
+  if (u_groove_.read(in, out, why) || bevel_.read(in, rc, out, why)) return true;
+  return scanned_root(in, left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root", out);
 }
 
 // The root alone, where two straight sides meet in a valley, at their lines'

@@ -24,6 +24,10 @@ inline constexpr double kRadPerDegree = 3.14159265358979323846 / 180;
 // An end less than this short of the apex (px along the wall) counts as the apex:
 // the walls meet.
 inline constexpr double kWallsMeetPx = 1.0;
+// The walls' root is on the stripe when a measured centre lies this close to it (px):
+// a blurred V's corner is cut by a few px; a rounded root (U) leaves the walls' lines
+// tens of px before they meet.
+inline constexpr double kRootReachPx = 8.0;
 
 // The last measured centre on `line` (within tol_px) walking from u_from towards
 // u_to, before the centres leave it (kOffLinePoints in a row off it); its foot on the

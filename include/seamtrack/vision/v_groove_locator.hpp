@@ -1,14 +1,15 @@
-// V-groove joints (Y: root face, root opening, high-low), and a single bevel read
-// as one.
+// V-groove joints (Y: root face, root opening, high-low; U: a rounded root).
 //
 // VGrooveLocator, on the second difference's turning points: the root is the deep
 // turning point on the groove side (nearest desired_uv when set, §6.3), the edges the
 // strongest opposite-curvature turning points at least a fit's length away on each
 // side, refined as the intersections of four lines; the seam point is the middle of
-// the root opening where the walls end (groove_root.hpp), and the groove's 3-D shape
-// must be plausible. Without an edge on one side: a single bevel (BevelLocator);
-// failing that, or without turning points, the root alone where two straight sides
-// meet in a valley (scanned), at half confidence.
+// the root opening where the walls end (groove_root.hpp). The walls must be straight
+// down to the root and the groove's 3-D shape plausible. Walls that are not straight,
+// or an edge too close to the root to fit: a rounded root (UGrooveLocator); without an
+// edge on one side, a single bevel (BevelLocator); failing that, or without turning
+// points, the root alone where two straight sides meet in a valley (scanned), at half
+// confidence.
 //
 // VGrooveBorderLocator, on the geometric centre's candidates: the borders b1, b2 and
 // the groove bottom refined the same way.
@@ -18,6 +19,7 @@
 #include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/settings.hpp"
+#include "seamtrack/vision/u_groove_locator.hpp"
 
 namespace seamtrack::vision {
 
@@ -32,6 +34,7 @@ private:
 
   FeatureSettings cfg_;
   CornerRefiner refiner_;
+  UGrooveLocator u_groove_;
   BevelLocator bevel_;
 };
 
