@@ -17,7 +17,7 @@ seamtrack_test(vision_real_tests
   LABELS vision)
 target_compile_definitions(vision_real_tests PRIVATE SEAMTRACK_REAL_STRIPES_DIR="${SEAMTRACK_REAL_STRIPES_DIR}")
 # The extractor on random simulator scenes: the evaluation tool (the docs' tables).
-add_library(seamtrack_vision_eval STATIC random_eval.cpp)
+add_library(seamtrack_vision_eval STATIC random_eval.cpp centre_line_score.cpp)
 target_link_libraries(seamtrack_vision_eval PUBLIC seamtrack_options seamtrack_vision seamtrack_sim OpenCV::core)
 add_executable(vision_random_eval random_eval_main.cpp)
 target_link_libraries(vision_random_eval PRIVATE seamtrack_vision_eval CLI11::CLI11)

@@ -17,6 +17,7 @@ namespace seamtrack::test {
 namespace {
 
 constexpr double kReportPx = 1.0;  // verbose: frames whose seam is further off
+constexpr int kWorstFrames = 12;   // --centre-line: frames listed as the worst
 
 bool is_negative(sim::JointType j) { return sim::family(j) == "none"; }
 
@@ -199,6 +200,7 @@ EvalReport evaluate(const EvalOptions& o) {
         vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
         auto r = p.make_result();
         p.process(f.image, r);
+        if (o.centre_line) report.centre_line.add(rs.draw, label, score_centre_line(r.centre, f.truth));
         Score one;
         score(f, r, one, report, o.verbose, label);
         report.by_joint[{std::string(sim::to_string(j)), condition}].add(one);
@@ -274,6 +276,7 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
   for (const auto& [d, c] : rep.confidence)
     std::fprintf(out, "| %.1f-%.1f | %d | %.1f %% |\n", d / 10.0, (d + 1) / 10.0, c.first,
                  c.first ? 100.0 * c.second / c.first : 0.0);
+  if (!rep.centre_line.frames.empty()) rep.centre_line.print(out, kWorstFrames);
 }
 
 }  // namespace seamtrack::test

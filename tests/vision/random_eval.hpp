@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "centre_line_score.hpp"
 #include "seamtrack/sim/scene.hpp"
 
 namespace seamtrack::test {
@@ -25,7 +26,8 @@ struct EvalOptions {
   int per_family = 2000;               // scenes per family and condition
   std::vector<sim::JointType> joints;  // empty: the whole catalogue and the negatives
   bool clean = true, disturbed = true;
-  bool verbose = false;  // one line per frame that misses
+  bool verbose = false;      // one line per frame that misses
+  bool centre_line = false;  // also score the centre line against the truth (CentreLineReport)
 };
 
 // Scores of one group of frames.
@@ -64,6 +66,7 @@ struct EvalReport {
   std::map<std::string, int> unsupported;
   // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
   std::map<int, std::pair<int, int>> confidence;
+  CentreLineReport centre_line;  // with EvalOptions::centre_line
   double seconds = 0;
 };
 

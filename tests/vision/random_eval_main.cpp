@@ -1,4 +1,4 @@
-// vision_random_eval [--seed S] [--per-family N] [--joint TYPE]... [--clean|--disturbed] [--verbose]:
+// vision_random_eval [--seed S] [--per-family N] [--joint TYPE]... [--clean|--disturbed] [--verbose] [--centre-line]:
 // the extractor on N random scenes per simulated joint and condition; prints the
 // markdown tables of docs/results/vision-accuracy.md. Default: the evaluation set.
 // GCC 12 reports a false null dereference inside CLI11's string splitting.
@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app.add_flag("--clean", clean_only, "clean scenes only");
   app.add_flag("--disturbed", disturbed_only, "disturbed scenes only");
   app.add_flag("--verbose", o.verbose, "one line per frame that misses");
+  app.add_flag("--centre-line", o.centre_line,
+               "also score the centre line against the truth, per joint and disturbance");
   CLI11_PARSE(app, argc, argv);
   for (const auto& name : joints) {
     const auto j = test::sim_joint_named(name);
