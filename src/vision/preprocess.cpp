@@ -14,8 +14,10 @@ constexpr int kLevels = 26;  // grey levels of 10 (21): 0..25
 Preprocessor::Preprocessor(const PreprocessSettings& config, int width, int height)
     : cfg_(config), width_(width), height_(height) {
   const auto w = uz(width), h = uz(height);
-  row_peak_excess_.assign(h, 0);
   row_max_.assign(h, 0);
+  const std::size_t grid_columns = w / uz(cfg_.grid_step) + 1;
+  column_peak_excess_.assign(grid_columns, 0);
+  column_peak_row_.assign(grid_columns, 0);
   column_max_.assign(w, 0);
   const std::size_t bands = w / uz(cfg_.band_width) + 1;
   band_threshold_.assign(bands, 0);
@@ -42,6 +44,9 @@ bool Preprocessor::find_target_area(const common::ImageView& f, const TemporalMi
   std::uint64_t sum = 0, count = 0;
   std::fill(column_max_.begin() + x0, column_max_.begin() + x1 + 1, std::uint8_t{0});
   const int nv = gx0 <= x1 ? (x1 - gx0) / step + 1 : 0;
+  std::int32_t* peak_excess = column_peak_excess_.data();
+  std::int32_t* peak_row = column_peak_row_.data();
+  std::fill(peak_excess, peak_excess + nv, 0);
   for (int r = y0; r <= y1; ++r) {
     const std::uint8_t* cur = f.data + uz(r) * f.stride;
     const std::uint8_t* pv = previous.row(r);
@@ -71,15 +76,18 @@ bool Preprocessor::find_target_area(const common::ImageView& f, const TemporalMi
       sum += vs;
       count += uz(nv);
     }
-    // Row intensity for (31), as narrow-peak excess over the pixels `step` rows
-    // above and below: the stripe counts, broad arc glow and background do not.
-    std::int32_t peak_sum = 0;
+    // For (31): per vertical grid line, the row of its strongest narrow peak (excess
+    // over the pixels `step` rows above and below): the stripe counts, broad arc glow
+    // and background do not.
     if (seam_area && r - step >= y0 && r + step <= y1) {
       const std::uint8_t* up = cur - uz(step) * f.stride;
       const std::uint8_t* dn = cur + uz(step) * f.stride;
-      for (int c = gx0; c <= x1; c += step) peak_sum += std::max(0, cur[c] - std::max(up[c], dn[c]));
+      for (int k = 0; k < nv; ++k) {
+        const int c = gx0 + k * step;
+        const std::int32_t e = cur[c] - std::max(up[c], dn[c]);
+        if (e > peak_excess[k]) peak_excess[k] = e, peak_row[k] = r;
+      }
     }
-    row_peak_excess_[uz(r)] = peak_sum;
     row_max_[uz(r)] = vmax;
   }
   if (count == 0) {
@@ -101,19 +109,58 @@ bool Preprocessor::find_target_area(const common::ImageView& f, const TemporalMi
   }
   target_.x0 = std::max(x0, hx0 - step), target_.x1 = std::min(x1, hx1 + step);
   target_.y0 = std::max(y0, hy0 - cfg_.margin_px), target_.y1 = std::min(y1, hy1 + cfg_.margin_px);
-  if (seam_area) {
-    // (31): the main peak of row intensity is near the stripe's main vector.
-    int yp = y0;
-    double best = -1;
-    for (int r = y0; r <= y1; ++r) {
-      const double s = row_peak_excess_[uz(r)] + (r > y0 ? row_peak_excess_[uz(r - 1)] : 0) +
-                       (r < y1 ? row_peak_excess_[uz(r + 1)] : 0);
-      if (s > best) best = s, yp = r;
-    }
-    target_.y0 = std::max(target_.y0, yp - cfg_.groove_height_px - cfg_.margin_px);
-    target_.y1 = std::min(target_.y1, yp + cfg_.groove_height_px + cfg_.margin_px);
-  }
+  if (seam_area) seam_rows(nv, y0, y1);
   return true;
+}
+
+// (31), for a stripe of any slope and against spatter: the grid lines' narrow peaks
+// linked into chains from line to line (the stripe is one long ridge; spatter streaks,
+// glints and an arc's rim give short or scattered chains). The rows are those of the
+// long chains, plus m_w, and at least h_w + m_w either side of their mean row.
+void Preprocessor::seam_rows(int lines, int y0, int y1) noexcept {
+  constexpr int kSkip = 3;       // grid lines a chain may miss
+  constexpr int kMaxSlope = 4;   // rows per column: steeper than any joint face seen
+  constexpr int kMinChain = 3;   // grid lines
+  constexpr int kLongShare = 4;  // a chain of at least 1/kLongShare of the longest is long
+  const int step = cfg_.grid_step;
+  const std::int32_t* excess = column_peak_excess_.data();
+  const std::int32_t* row = column_peak_row_.data();
+  const auto on = [&](int k) { return excess[k] > cfg_.t1; };
+  const auto links = [&](int a, int b) { return std::abs(row[b] - row[a]) <= kMaxSlope * step * (b - a) + step; };
+  // Two passes: the longest chain, then the rows of the long ones.
+  int longest = 0, lo = y1 + 1, hi = y0 - 1;
+  std::int64_t row_sum = 0, points = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const int keep = std::max(kMinChain, longest / kLongShare);
+    int first = -1, last = -1, count = 0, clo = 0, chi = 0;
+    std::int64_t csum = 0;
+    auto close = [&] {
+      if (first < 0) return;
+      if (pass == 0)
+        longest = std::max(longest, count);
+      else if (count >= keep)
+        lo = std::min(lo, clo), hi = std::max(hi, chi), row_sum += csum, points += count;
+    };
+    for (int k = 0; k < lines; ++k) {
+      if (!on(k)) continue;
+      const bool near = last >= 0 && k - last <= kSkip + 1;
+      if (near && links(last, k)) {
+        ++count, csum += row[k], clo = std::min(clo, row[k]), chi = std::max(chi, row[k]);
+      } else if (near) {
+        continue;  // a stronger peak off the chain (spatter, a glint) hides the stripe on this line
+      } else {
+        close();
+        first = k, count = 1, csum = row[k], clo = chi = row[k];
+      }
+      last = k;
+    }
+    close();
+  }
+  if (points == 0) return;  // no ridge on the grid: the target area of (19) stands
+  const int mean_row = static_cast<int>(row_sum / points);
+  const int reach = cfg_.groove_height_px + cfg_.margin_px;
+  target_.y0 = std::max(target_.y0, std::min(lo - cfg_.margin_px, mean_row - reach));
+  target_.y1 = std::min(target_.y1, std::max(hi + cfg_.margin_px, mean_row + reach));
 }
 
 // (21)-(22): per band of columns, 26-level histogram of the sampled columns in the

@@ -1,5 +1,5 @@
 // §4.1 on the search area: the background B (18) and the target area (19) from one
-// pass over the grid lines, the seam area (31) from the rows' narrow peaks, and per
+// pass over the grid lines, the seam area (31) from the grid lines' narrow peaks, and per
 // band of columns the threshold T2 from a 26-level histogram (21)-(22). Reads the
 // temporal minimum (20).
 #pragma once
@@ -32,6 +32,7 @@ public:
 private:
   bool find_target_area(const common::ImageView& f, const TemporalMinimum& previous, const PixelBox& area,
                         bool seam_area, FrameResult& out) noexcept;
+  void seam_rows(int lines, int y0, int y1) noexcept;
   void band_thresholds(const common::ImageView& f, const TemporalMinimum& previous,
                        const RegionOfInterest* roi) noexcept;
 
@@ -40,7 +41,8 @@ private:
 
   double background_ = 0;
   PixelBox target_;
-  std::vector<double> row_peak_excess_;             // per row: narrow-peak excess on the grid, for (31)
+  std::vector<std::int32_t> column_peak_excess_;    // per vertical grid line: its strongest narrow peak, for (31)
+  std::vector<std::int32_t> column_peak_row_;       // ... and that peak's row
   std::vector<std::uint8_t> row_max_, column_max_;  // brightest grid pixel per row / column, for (19)
   std::vector<std::int32_t> band_histogram_;        // bands x 26 levels (21)
   std::vector<float> band_threshold_;               // T2 per band (22)
