@@ -21,6 +21,7 @@ namespace {
 // Scene index = (joint slot, condition) * stride + k: per_family stays below it.
 constexpr std::uint64_t kIndexStride = 1000000;
 constexpr double kReportPx = 1.0;  // verbose: frames whose seam is further off
+constexpr int kWorstFrames = 12;   // --centre-line: frames listed as the worst
 
 bool is_negative(sim::JointType j) { return sim::family(j) == "none"; }
 
@@ -218,6 +219,7 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
   vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
   auto r = p.make_result();
   p.process(f.image, r);
+  if (o.centre_line) report.centre_line.add(rs.draw, label, score_centre_line(r.centre, f.truth));
   Score one;
   score(f, r, one, report, o.verbose, label);
   report.by_joint[{std::string(sim::to_string(it.joint)), condition}].add(one);
@@ -243,6 +245,7 @@ void EvalReport::add(const EvalReport& o) {
   add_all(by_arc, o.by_arc);
   add_all(negatives, o.negatives);
   for (const auto& [k, n] : o.unsupported) unsupported[k] += n;
+  centre_line.add(o.centre_line);
   for (const auto& [k, c] : o.confidence) {
     confidence[k].first += c.first;
     confidence[k].second += c.second;
@@ -344,6 +347,7 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
   for (const auto& [d, c] : rep.confidence)
     std::fprintf(out, "| %.1f-%.1f | %d | %.1f %% |\n", d / 10.0, (d + 1) / 10.0, c.first,
                  c.first ? 100.0 * c.second / c.first : 0.0);
+  if (!rep.centre_line.frames.empty()) rep.centre_line.print(out, kWorstFrames);
 }
 
 }  // namespace seamtrack::test
