@@ -52,7 +52,7 @@ Stats run_scene(const sim::Scene& scene, JointType joint, const char* label, int
     const auto& sp = gt.seam_point;
     // The seam point itself may be unlit (a gap, a hidden corner, the centre foot): the frame counts as
     // "stripe visible" when the renderer drew the stripe over the joint.
-    const bool visible = test::seam_visible(gt);
+    const bool visible = test::seam_lit(gt);
     if (!visible) {
       s.false_features += r.ok();
       continue;

@@ -25,10 +25,16 @@ inline bool lit_over_joint(const sim::GroundTruth& gt) {
   return true;
 }
 
+// The seam point is in the image and the stripe lit over the joint; the point itself may be
+// hidden (a lap root behind its edge face: inferred from the lines).
+inline bool seam_lit(const sim::GroundTruth& gt) {
+  return gt.seam_point.defined && gt.seam_point.in_image && lit_over_joint(gt);
+}
+
 // The frame has a seam the extractor should find: defined, in the image, every point it is
 // built from seen (no dropout, no arc glare there: `joint_visible`) and the stripe lit over the joint.
 inline bool seam_visible(const sim::GroundTruth& gt) {
-  return gt.seam_point.defined && gt.seam_point.in_image && gt.joint_visible && lit_over_joint(gt);
+  return seam_lit(gt) && gt.joint_visible;
 }
 
 }  // namespace seamtrack::test
