@@ -120,6 +120,12 @@ double short_of(const Line2& line, const Vec2& wall_from, const Vec2& apex, cons
   return s * (line.along(apex) - line.along(p));
 }
 
+bool plausible_opening(FrameResult& out) noexcept {
+  if (!(out.gap_mm > kMaxRootOpeningMm)) return true;
+  out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
+  return false;
+}
+
 int pick_root(const FeatureSettings& config, const CornerCandidates& cs) noexcept {
   double deepest = 0;
   for (std::size_t i = 0; i < cs.count; ++i) deepest = std::max(deepest, cs.items[i].dev * cs.groove_sign);

@@ -119,11 +119,12 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
   const GrooveOutline outline{corners[0].uv, ends[0], ends[1], corners[2].uv};
   const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
   if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
+  measure_groove(in.sensor, outline, lines[0], in.measured, out);
+  if (!plausible_opening(out)) return no_features(out, "v-groove: a root opening wider than 3.5 mm");
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
   add_feature(out, FeatureName::right_edge, corners[2].uv, corners[2].confidence);
   add_feature(out, FeatureName::root, seam, corners[1].confidence);
   out.seam.uv = seam;
-  measure_groove(in.sensor, outline, lines[0], in.measured, out);
   return true;
 }
 
@@ -161,7 +162,7 @@ bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
     out.status = Status::ok, out.reason = "";
     return true;
   }
-  if (u_groove_.read(in, out, why) || bevel_.read(in, rc, out, why)) return true;
+  if (u_groove_.read(in, out, why) || bevel_.read(in, rc, out, why, true)) return true;
   return scanned_root(in, left < 0 ? "v-groove: no edge left of the root" : "v-groove: no edge right of the root", out);
 }
 

@@ -22,8 +22,10 @@ public:
   BevelLocator(const VisionSettings& config, int width);  // allocates
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
   // The single bevel beside the root turning point rc; false with nothing added and
-  // the reason in `why` when there is none.
-  bool read(const LocatorInput& in, const CornerCandidate& rc, FrameResult& out, const char*& why) noexcept;
+  // the reason in `why` when there is none. hidden_face_only: only a square face seen
+  // as a jump or a hole (a V-groove's or U-groove's wall is seen).
+  bool read(const LocatorInput& in, const CornerCandidate& rc, FrameResult& out, const char*& why,
+            bool hidden_face_only = false) noexcept;
 
 private:
   FeatureSettings cfg_;

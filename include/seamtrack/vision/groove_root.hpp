@@ -52,6 +52,11 @@ std::optional<geometry::Vec2> stripe_end_on_line(const common::ImageView& f, con
 double short_of(const Line2& line, const geometry::Vec2& wall_from, const geometry::Vec2& apex,
                 const geometry::Vec2& p) noexcept;
 
+// Root openings are 0-3 mm (the joint catalogue): a wider one read is not the groove's.
+inline constexpr double kMaxRootOpeningMm = 3.5;
+// False (and the measurements reset to NaN) when out.gap_mm exceeds kMaxRootOpeningMm.
+bool plausible_opening(FrameResult& out) noexcept;
+
 // The root candidate: a turning point on the groove side at least half as deep as the
 // deepest, the deepest (nearest features.desired_uv when set, §6.3); -1 when none.
 int pick_root(const FeatureSettings& config, const CornerCandidates& cs) noexcept;
