@@ -6,6 +6,7 @@
 #include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/groove_root.hpp"
 #include "seamtrack/vision/index.hpp"
+#include "seamtrack/vision/joint_checks.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
 
 namespace seamtrack::vision {
@@ -198,6 +199,9 @@ bool BevelLocator::read(const LocatorInput& in, const CornerCandidate& rc, Frame
       bevel_end = *e, face_end = *f, seam = *m;
     }
   }
+  // The bevel's end is the stripe's (glare below a stripe makes a groove of its own).
+  why = "bevel: the bevel's end is off the stripe";
+  if (distance_to_stripe(in.measured, bevel_end) > kRootReachPx) return false;
   const Vec2 left = right_wall ? *edge : top, right = right_wall ? top : *edge;
   const GrooveOutline outline{left, right_wall ? bevel_end : face_end, right_wall ? face_end : bevel_end, right};
   const GrooveFault fault = check_groove(in.sensor, outline, seam, kBevelLimits);
@@ -206,8 +210,8 @@ bool BevelLocator::read(const LocatorInput& in, const CornerCandidate& rc, Frame
     return false;
   }
   measure_groove(in.sensor, outline, right_wall ? *bevel_plate : *top_plate, in.measured, out);
-  why = "bevel: a root opening wider than 3.5 mm";
-  if (!plausible_opening(out)) return false;
+  why = "bevel: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)";
+  if (!plausible_measures(out)) return false;
   const double q_fit = 1.0 / (1.0 + (bevel_plate->rms + bevel->rms + top_plate->rms) / cfg_.ransac_inlier_px);
   const double q_angle = std::min(1.0, angle_between(*bevel_plate, *bevel) / 0.15);
   const double inl = std::min({static_cast<double>(bevel->inliers) / static_cast<double>(i1 - i0), 1.0});

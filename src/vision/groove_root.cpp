@@ -120,8 +120,8 @@ double short_of(const Line2& line, const Vec2& wall_from, const Vec2& apex, cons
   return s * (line.along(apex) - line.along(p));
 }
 
-bool plausible_opening(FrameResult& out) noexcept {
-  if (!(out.gap_mm > kMaxRootOpeningMm)) return true;
+bool plausible_measures(FrameResult& out) noexcept {
+  if (!(out.gap_mm > kMaxRootOpeningMm) && !(std::abs(out.mismatch_mm) > kMaxMismatchMm)) return true;
   out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
   return false;
 }

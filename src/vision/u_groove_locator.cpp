@@ -208,8 +208,8 @@ bool UGrooveLocator::read(const LocatorInput& in, FrameResult& out, const char*&
     return false;
   }
   measure_groove(in.sensor, outline, plate[0], in.measured, out);
-  why = "u-groove: a root opening wider than 3.5 mm";
-  if (!plausible_opening(out)) return false;
+  why = "u-groove: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)";
+  if (!plausible_measures(out)) return false;
   const double conf = 1.0 / (1.0 + (plate[0].rms + plate[1].rms) / cfg_.ransac_inlier_px);
   add_feature(out, FeatureName::left_edge, edge[0], conf);
   add_feature(out, FeatureName::right_edge, edge[1], conf);

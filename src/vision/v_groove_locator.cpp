@@ -120,7 +120,8 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
   const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
   if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
   measure_groove(in.sensor, outline, lines[0], in.measured, out);
-  if (!plausible_opening(out)) return no_features(out, "v-groove: a root opening wider than 3.5 mm");
+  if (!plausible_measures(out))
+    return no_features(out, "v-groove: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)");
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
   add_feature(out, FeatureName::right_edge, corners[2].uv, corners[2].confidence);
   add_feature(out, FeatureName::root, seam, corners[1].confidence);

@@ -52,10 +52,13 @@ std::optional<geometry::Vec2> stripe_end_on_line(const common::ImageView& f, con
 double short_of(const Line2& line, const geometry::Vec2& wall_from, const geometry::Vec2& apex,
                 const geometry::Vec2& p) noexcept;
 
-// Root openings are 0-3 mm (the joint catalogue): a wider one read is not the groove's.
+// Root openings are 0-3 mm and high-low up to 2 mm (the joint catalogue): wider, or
+// plates further apart (a raised block's top and the plate), is not a groove.
 inline constexpr double kMaxRootOpeningMm = 3.5;
-// False (and the measurements reset to NaN) when out.gap_mm exceeds kMaxRootOpeningMm.
-bool plausible_opening(FrameResult& out) noexcept;
+inline constexpr double kMaxMismatchMm = 2.5;
+// False (and the measurements reset to NaN) when out.gap_mm exceeds kMaxRootOpeningMm
+// or |out.mismatch_mm| kMaxMismatchMm.
+bool plausible_measures(FrameResult& out) noexcept;
 
 // The root candidate: a turning point on the groove side at least half as deep as the
 // deepest, the deepest (nearest features.desired_uv when set, §6.3); -1 when none.
