@@ -14,8 +14,6 @@ namespace {
 // Centres off the wall in a row that end it (one is noise or a glint; near the apex
 // the other wall's centres come back onto the line).
 constexpr int kOffLinePoints = 2;
-// Consecutive centres further apart along u than this have a hole between them.
-constexpr double kMaxStepPx = 2.0;
 // Along-line sampling step; samples of the wall's level.
 constexpr double kStepPx = 0.25;
 constexpr int kLevelSamples = 9;
@@ -63,10 +61,17 @@ std::optional<Vec2> last_on_line(const Polyline& measured, const Line2& line, do
   return last;
 }
 
+bool breaks_at(const Polyline& measured, std::size_t k) noexcept {
+  const std::size_t n = measured.size;
+  if (k == 0 || k >= n) return false;
+  auto dv = [&](std::size_t j) { return j >= 1 && j < n ? std::abs(measured.v[j] - measured.v[j - 1]) : 0.0; };
+  return measured.u[k] - measured.u[k - 1] > kMaxStepPx || dv(k) - std::max(dv(k - 1), dv(k + 1)) > kJumpPx;
+}
+
 bool hole_between(const Polyline& measured, double u0, double u1) noexcept {
   const double lo = std::min(u0, u1) - kMaxStepPx, hi = std::max(u0, u1) + kMaxStepPx;
   for (std::size_t i = 1; i < measured.size; ++i)
-    if (measured.u[i] > lo && measured.u[i - 1] < hi && measured.u[i] - measured.u[i - 1] > kMaxStepPx) return true;
+    if (measured.u[i] > lo && measured.u[i - 1] < hi && breaks_at(measured, i)) return true;
   return false;
 }
 

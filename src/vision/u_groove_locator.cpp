@@ -23,10 +23,6 @@ constexpr GrooveLimits kUGrooveLimits{0.5, 50.0, 15 * kRadPerDegree, 100 * kRadP
 // least kMinBottomPoints of them (a 2 mm radius rises 0.3 mm over +-1.1 mm).
 constexpr double kBottomRiseMm = 0.3;
 constexpr int kMinBottomPoints = 5;
-// An opening: a hole of more than kMaxStepPx columns, or consecutive centres whose v
-// jumps this much more (px) than its neighbours' steps (a high-low step).
-constexpr double kOpeningPx = 3.0;
-constexpr double kMaxStepPx = 2.0;
 // The deepest centre is an opening's end (or on the root face below it): within this
 // many centres of it (noise on a flat bottom).
 constexpr std::size_t kOpeningNear = 4;
@@ -147,13 +143,11 @@ bool UGrooveLocator::read(const LocatorInput& in, FrameResult& out, const char*&
   // edge shifts them).
   std::size_t open = 0;
   double widest = 0;
-  auto dv = [&](std::size_t k) { return k >= 1 && k < m ? std::abs(v[i0 + k] - v[i0 + k - 1]) : 0.0; };
   for (std::size_t k = 1; k < m; ++k) {
     // Both ends in the groove's lower half: a hole up to the top is a hidden wall.
     if (k + kOpeningNear < kmin || k > kmin + kOpeningNear + 1) continue;
     if (h_[k] > 0.5 * h_[kmin] || h_[k - 1] > 0.5 * h_[kmin]) continue;
-    const double du = u[i0 + k] - u[i0 + k - 1], jump = dv(k) - std::max(dv(k - 1), dv(k + 1));
-    if (!(du > kMaxStepPx || jump > kOpeningPx)) continue;
+    if (!breaks_at(in.measured, i0 + k)) continue;
     // The nearest to the deepest centre.
     const auto near = [&](std::size_t j) { return j > kmin ? j - 1 - kmin : kmin - j; };
     if (open == 0 || near(k) < near(open)) open = k;

@@ -35,7 +35,16 @@ inline constexpr double kRootReachPx = 8.0;
 std::optional<geometry::Vec2> last_on_line(const Polyline& measured, const Line2& line, double u_from, double u_to,
                                            double tol_px) noexcept;
 
-// Whether the measured centres have a hole (more than 2 columns) near or between u0 and u1.
+// Consecutive centres further apart along u than this have a hole between them.
+inline constexpr double kMaxStepPx = 2.0;
+
+// Whether the stripe breaks between measured centres k-1 and k: a hole (more than
+// kMaxStepPx columns), or a jump in v this much (px) beyond its neighbours' steps (a
+// high-low step seen edge-on; a steep wall's centres are far apart too).
+inline constexpr double kJumpPx = 3.0;
+bool breaks_at(const Polyline& measured, std::size_t k) noexcept;
+
+// Whether the stripe breaks (breaks_at) near or between u0 and u1.
 bool hole_between(const Polyline& measured, double u0, double u1) noexcept;
 
 // Walking `line` from `from` (on the wall, in the stripe) towards `to`, at most
