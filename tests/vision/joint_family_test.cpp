@@ -80,6 +80,8 @@ INSTANTIATE_TEST_SUITE_P(
         JointCase{"lap_right_square", JointType::lap, "{type: lap, thickness: 3, upper_side: right}"},
         JointCase{"lap_thin", JointType::lap, "{type: lap, thickness: 1}"},
         JointCase{"fillet_90", JointType::fillet, "{type: fillet, included_angle_deg: 90}"},
+        JointCase{"fillet_60", JointType::fillet, "{type: fillet, included_angle_deg: 60}"},
+        JointCase{"fillet_turned", JointType::fillet, "{type: fillet, included_angle_deg: 75, rotation_deg: -20}"},
         JointCase{"fillet_135", JointType::fillet, "{type: fillet, included_angle_deg: 135}"},
         JointCase{"fillet_gap_1_5", JointType::fillet, "{type: fillet, included_angle_deg: 90, root_gap: 1.5}"},
         JointCase{"fillet_gap_turned", JointType::fillet,
