@@ -25,6 +25,7 @@ constexpr double kNearStripePx = 3.0;     // the root: within the edge-root dist
 constexpr double kMaxStartSlack = 0.25;   // hidden_root: the lower stripe's start off the corner, in step heights ...
 constexpr double kStartSlackMm = 0.2;     // ... plus this
 constexpr double kMaxHidden = 2.0;        // hidden_root: the lower plate hidden behind the edge, in step heights
+constexpr double kMinCross = 1e-12;       // hidden_root: the view's ray and the lower plate not parallel
 constexpr double kSquareEdgePx = 1.5;     // hidden_root: the lower start this close to the edge's foot: a square edge
 }  // namespace
 
@@ -171,7 +172,20 @@ bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int 
   // Where the lower stripe's start and E's foot agree the edge is square: the foot is
   // the sharper of the two (the start's half-brightness point leans on the stripe's width).
   const Vec2& lower_start = p.ends[1 - up];
-  root = sees_corner && !step_only && (lower_start - *f).norm() > kSquareEdgePx ? lower_start : *f;
+  bool start_is_root = sees_corner && (lower_start - *f).norm() > kSquareEdgePx;
+  if (!sees_corner) {
+    // A square edge hides the lower plate up to G, where the ray from the view past E
+    // meets it, and the stripe starts there. One that starts clearly beyond G is not
+    // hidden by the edge: the face leans back (sheared) steeper than the view, in view
+    // however dim, and the stripe starts at the corner.
+    const Vec3 r = e - view, m = d.cross(r);
+    if (m.squaredNorm() > kMinCross) {
+      const Vec3 g = view + r * ((view - l0.point).cross(d).dot(m) / m.squaredNorm());
+      const auto gp = in.sensor.camera_to_pixel(g);
+      start_is_root = gp && towards_lower * d.dot(start - g) > 0 && (lower_start - *gp).norm() > kSquareEdgePx;
+    }
+  }
+  root = start_is_root && !step_only ? lower_start : *f;
   return true;
 }
 
