@@ -28,6 +28,24 @@ double distance_to_stripe(const Polyline& measured, const Vec2& p) noexcept {
   return best;
 }
 
+double lit_share(const common::ImageView& frame, const Vec2& a, const Vec2& b, double level, double skip) noexcept {
+  constexpr int kAcross = 2;
+  const double len = (b - a).norm();
+  if (len <= 2 * skip) return 0;
+  const Vec2 dir = (b - a) / len, across(-dir.y(), dir.x());
+  int lit = 0, n = 0;
+  for (double t = skip; t <= len - skip; t += 1.0, ++n) {
+    bool any = false;
+    for (int k = -kAcross; k <= kAcross && !any; ++k) {
+      const Vec2 q = a + dir * t + across * k;
+      const int c = static_cast<int>(std::lround(q.x())), r = static_cast<int>(std::lround(q.y()));
+      any = c >= 0 && c < frame.width && r >= 0 && r < frame.height && frame.at(r, c) >= level;
+    }
+    lit += any;
+  }
+  return n ? static_cast<double>(lit) / n : 0;
+}
+
 SurfaceCheck::SurfaceCheck(const FeatureSettings& config, int width) : cfg_(config) {
   const auto w = static_cast<std::size_t>(width);
   u_.assign(w, 0);

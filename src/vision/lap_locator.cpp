@@ -25,6 +25,9 @@ constexpr double kNearStripePx = 3.0;     // the root: within the edge-root dist
 constexpr double kMaxStartSlack = 0.25;   // hidden_root: the lower stripe's start off the corner, in step heights ...
 constexpr double kStartSlackMm = 0.2;     // ... plus this
 constexpr double kMaxHidden = 2.0;        // hidden_root: the lower plate hidden behind the edge, in step heights
+constexpr double kFaceMinGrey = 12;       // hidden_root: a grazing face's faint light above the background ...
+constexpr double kFaceLitShare = 0.6;     // ... along this share of the segment from E to the lower start ...
+constexpr double kFaceSkipPx = 4;         // ... its ends left out
 constexpr double kMinCross = 1e-12;       // hidden_root: the view's ray and the lower plate not parallel
 constexpr double kSquareEdgePx = 1.5;     // hidden_root: the lower start this close to the edge's foot: a square edge
 }  // namespace
@@ -183,6 +186,12 @@ bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int 
       const Vec3 g = view + r * ((view - l0.point).cross(d).dot(m) / m.squaredNorm());
       const auto gp = in.sensor.camera_to_pixel(g);
       start_is_root = gp && towards_lower * d.dot(start - g) > 0 && (lower_start - *gp).norm() > kSquareEdgePx;
+      // Where the stripe starts at G, a faint light from E down to it is a sheared face
+      // seen at a grazing angle: the corner is its end; a square edge's is dark there.
+      const auto ep = in.sensor.camera_to_pixel(e);
+      if (!start_is_root && ep &&
+          lit_share(in.frame, *ep, lower_start, in.background + kFaceMinGrey, kFaceSkipPx) >= kFaceLitShare)
+        start_is_root = true;
     }
   }
   root = start_is_root && !step_only ? lower_start : *f;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "seamtrack/common/image.hpp"
 #include "seamtrack/geometry/sensor_model.hpp"
 #include "seamtrack/vision/centre_line.hpp"
 #include "seamtrack/vision/line_fit.hpp"
@@ -23,6 +24,11 @@ int far_side(const geometry::SensorModel& sensor, const Line2& line) noexcept;
 
 // Distance from p to the nearest measured centre, px (infinity without centres).
 double distance_to_stripe(const Polyline& measured, const geometry::Vec2& p) noexcept;
+
+// The share of the points every px along the segment a-b (skip px at each end left out)
+// where the frame reaches `level` within 2 px across the segment (0 when none).
+double lit_share(const common::ImageView& frame, const geometry::Vec2& a, const geometry::Vec2& b, double level,
+                 double skip) noexcept;
 
 class SurfaceCheck {
 public:
