@@ -10,7 +10,12 @@
 namespace seamtrack::vision {
 
 namespace {
-constexpr double kChainFraction = 0.1;  // of the longest stripe chain, see chain_filter
+constexpr double kChainFraction = 0.1;               // of the longest stripe chain, see chain_filter
+constexpr int kHalfWindow = 5;                       // rows either side of the line across a hole
+constexpr int kSlopeBase = 8;                        // columns: the chain end's slope for extrapolating
+constexpr int kAnchorShare = 3;                      // an anchor chain: at least 1 / kAnchorShare of the longest
+constexpr int kUnderIsland = 5, kUnderIslandOf = 4;  // the stripe found under 4/5 of an island: it gives way
+constexpr int kRefillPasses = 3;                     // a refilled hole joins its anchors; the next pass reaches further
 }  // namespace
 
 CentreLineExtractor::CentreLineExtractor(const VisionSettings& config, int width, int height)
@@ -102,28 +107,96 @@ bool CentreLineExtractor::measure_column(const Source& s, int col, int lo, int h
   return true;
 }
 
-// A hole in the stripe whose columns' main peak was something brighter (spatter,
-// a glint) that the chain filter rejected: look again in a narrow window on the line
-// between the hole's ends. A real gap (a butt joint's) stays dark there.
+// Between two long chains (or beyond the first or last one, on its extrapolation),
+// a hole whose columns' main peak was something brighter (spatter, a glint): look
+// again in a narrow window on the line across the hole. The hole may hold a short
+// chain of its own (a spatter streak, an island off the line); when the stripe is
+// found under most of it, the island was on top of the stripe and gives way. A real
+// gap (a butt joint's) stays dark on the line; a piece of the joint off the line (a
+// groove wall) has no stripe under it, and stays.
 void CentreLineExtractor::refill_holes(const Source& s, CentreLine& cl) noexcept {
-  constexpr int kMaxHole = 64, kHalfWindow = 5;
-  int prev = -1;
-  for (int c = cl.first; c <= cl.last; ++c) {
-    if (cl.state[uz(c)] != CentreState::measured) continue;
-    const int hole = c - prev - 1;
-    bool rejected = false;
-    for (int k = prev + 1; prev >= 0 && k < c && !rejected; ++k) rejected = cl.state[uz(k)] == CentreState::rejected;
-    if (prev >= 0 && hole > 0 && hole <= kMaxHole && rejected) {
-      const float va = cl.v[uz(prev)], vb = cl.v[uz(c)];
-      for (int k = prev + 1; k < c; ++k) {
-        const float v = va + (vb - va) * static_cast<float>(k - prev) / static_cast<float>(c - prev);
-        const int lo = std::max(0, static_cast<int>(v) - kHalfWindow);
-        const int hi = std::min(height_ - 1, static_cast<int>(v) + 1 + kHalfWindow);
-        measure_column(s, k, lo, hi, v, cl);
-      }
+  const double jump = cfg_.neighbour_max_jump_px;
+  // Anchors: the chains of at least kAnchorShare of the longest (spatter streaks run to
+  // tens of columns, so a fixed length would not tell them from the stripe).
+  for (int pass = 0; pass < kRefillPasses; ++pass) {
+    // Holes between any two measured columns first (no island inside).
+    int prev = -1;
+    for (int c = cl.first; c <= cl.last; ++c) {
+      if (cl.state[uz(c)] != CentreState::measured) continue;
+      if (prev >= 0 && c - prev > 1) bridge(s, prev, c, cl.v[uz(prev)], cl.v[uz(c)], cl);
+      prev = c;
     }
-    prev = c;
+    int longest = 0;
+    for (int c = cl.first; c <= cl.last; ++c) {
+      if (cl.state[uz(c)] != CentreState::measured) continue;
+      int end = c;
+      longest = std::max(longest, chain_from(cl, c, jump, end));
+      c = end;
+    }
+    const int anchor = std::max(kIslandFactor * min_chain_points_, longest / kAnchorShare);
+    bool changed = false;
+    int prev_end = -1, first_start = -1, last_start = -1, last_end = -1;
+    for (int c = cl.first; c <= cl.last; ++c) {
+      if (cl.state[uz(c)] != CentreState::measured) continue;
+      int end = c;
+      if (chain_from(cl, c, jump, end) >= anchor) {
+        if (prev_end >= 0) changed |= bridge(s, prev_end, c, cl.v[uz(prev_end)], cl.v[uz(c)], cl);
+        if (first_start < 0) first_start = c;
+        prev_end = end, last_start = c, last_end = end;
+      }
+      c = end;
+    }
+    if (first_start < 0) return;
+    // Beyond the ends: on the line through the end and a measured point up to kSlopeBase columns in.
+    auto extrapolate = [&](int from, int inner, int to) {
+      while (inner != from && cl.state[uz(inner)] != CentreState::measured) inner += inner < from ? 1 : -1;
+      if (inner == from) return false;
+      const double slope = (cl.v[uz(from)] - cl.v[uz(inner)]) / static_cast<double>(from - inner);
+      const int a = std::min(from, to), b = std::max(from, to);
+      return bridge(s, a, b, static_cast<float>(cl.v[uz(from)] + slope * (a - from)),
+                    static_cast<float>(cl.v[uz(from)] + slope * (b - from)), cl);
+    };
+    const int lead = std::max(cl.first - 1, first_start - kMaxHole - 1);
+    if (lead < first_start - 1) changed |= extrapolate(first_start, std::min(last_end, first_start + kSlopeBase), lead);
+    const int tail = std::min(cl.last + 1, last_end + kMaxHole + 1);
+    if (tail > last_end + 1) changed |= extrapolate(last_end, std::max(last_start, last_end - kSlopeBase), tail);
+    if (!changed) return;
   }
+}
+
+// The columns strictly between a and b (at most kMaxHole), re-measured near the line
+// from (a, va) to (b, vb); a or b may lie just outside the searched columns.
+bool CentreLineExtractor::bridge(const Source& s, int a, int b, float va, float vb, CentreLine& cl) noexcept {
+  if (b - a - 1 < 1 || b - a - 1 > kMaxHole) return false;
+  const int k0 = std::max(a + 1, cl.first), k1 = std::min(b - 1, cl.last);
+  int island = 0, rejected = 0;
+  for (int k = k0; k <= k1; ++k) {
+    island += cl.state[uz(k)] == CentreState::measured;
+    rejected += cl.state[uz(k)] == CentreState::rejected;
+  }
+  if (island == 0 && rejected == 0) return false;  // nothing competed with the stripe here
+  // Kept for the case the stripe is not under the island.
+  for (int k = k0; k <= k1; ++k) {
+    const auto i = uz(k - k0), ki = uz(k);
+    saved_v_[i] = cl.v[ki], saved_u_[i] = cl.u[ki], saved_upper_[i] = cl.upper[ki], saved_lower_[i] = cl.lower[ki];
+    saved_amplitude_[i] = cl.amplitude[ki], saved_state_[i] = cl.state[ki];
+  }
+  int found = 0;
+  for (int k = k0; k <= k1; ++k) {
+    const float v = va + (vb - va) * static_cast<float>(k - a) / static_cast<float>(b - a);
+    const int lo = std::max(0, static_cast<int>(v) - kHalfWindow);
+    const int hi = std::min(height_ - 1, static_cast<int>(v) + 1 + kHalfWindow);
+    const CentreState before = cl.state[uz(k)];
+    if (before == CentreState::measured) cl.state[uz(k)] = CentreState::rejected;
+    if (v >= 0 && v < static_cast<float>(height_) && measure_column(s, k, lo, hi, v, cl)) ++found;
+  }
+  if (island == 0 || kUnderIsland * found >= island * kUnderIslandOf) return found > 0;  // the stripe was under it
+  for (int k = k0; k <= k1; ++k) {
+    const auto i = uz(k - k0), ki = uz(k);
+    cl.v[ki] = saved_v_[i], cl.u[ki] = saved_u_[i], cl.upper[ki] = saved_upper_[i], cl.lower[ki] = saved_lower_[i];
+    cl.amplitude[ki] = saved_amplitude_[i], cl.state[ki] = saved_state_[i];
+  }
+  return false;
 }
 
 // Where the stripe is wide (speckle, defocus) or steep, a column cut is a poor

@@ -238,29 +238,43 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
   // as measured, which keeps the test symmetric.
 }
 
+namespace {
+
+// A steep or wide stripe's column cut is long and its centre jitters with speckle:
+// half the cut's width is allowed on top.
+float column_cut(const CentreLine& line, int a) noexcept {
+  return line.lower[static_cast<std::size_t>(a)] - line.upper[static_cast<std::size_t>(a)];
+}
+
+bool chain_links(const CentreLine& line, int a, int b, float slope, double max_jump) noexcept {
+  const float dv = line.v[static_cast<std::size_t>(b)] - line.v[static_cast<std::size_t>(a)];
+  return b - a <= 3 && std::abs(dv - slope * static_cast<float>(b - a)) <=
+                           static_cast<float>(max_jump) * static_cast<float>(b - a) +
+                               0.5f * std::max(column_cut(line, a), column_cut(line, b));
+}
+
+}  // namespace
+
+int chain_from(const CentreLine& line, int c, double max_jump, int& end) noexcept {
+  int count = 1, prev = c;
+  float slope = 0;
+  for (int k = c + 1; k <= line.last && k - prev <= 3; ++k) {
+    if (line.state[static_cast<std::size_t>(k)] != CentreState::measured) continue;
+    if (!chain_links(line, prev, k, slope, max_jump)) break;
+    slope = 0.5f * slope + 0.5f * (line.v[static_cast<std::size_t>(k)] - line.v[static_cast<std::size_t>(prev)]) /
+                               static_cast<float>(k - prev);
+    ++count, prev = k;
+  }
+  end = prev;
+  return count;
+}
+
 void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction, int bridge_gap) noexcept {
   const auto at = [](int c) { return static_cast<std::size_t>(c); };
-  // A steep or wide stripe's column cut is long and its centre jitters with speckle:
-  // half the cut's width is allowed on top.
-  auto cut = [&](int a) { return line.lower[at(a)] - line.upper[at(a)]; };
-  auto link = [&](int a, int b, float slope) {
-    const float dv = line.v[at(b)] - line.v[at(a)];
-    return b - a <= 3 && std::abs(dv - slope * static_cast<float>(b - a)) <=
-                             static_cast<float>(max_jump) * static_cast<float>(b - a) + 0.5f * std::max(cut(a), cut(b));
-  };
+  auto cut = [&](int a) { return column_cut(line, a); };
+  auto link = [&](int a, int b, float slope) { return chain_links(line, a, b, slope, max_jump); };
   // The chain from measured column `c` on: its point count and last column.
-  auto walk = [&](int c, int& end) {
-    int count = 1, prev = c;
-    float slope = 0;
-    for (int k = c + 1; k <= line.last && k - prev <= 3; ++k) {
-      if (line.state[at(k)] != CentreState::measured) continue;
-      if (!link(prev, k, slope)) break;
-      slope = 0.5f * slope + 0.5f * (line.v[at(k)] - line.v[at(prev)]) / static_cast<float>(k - prev);
-      ++count, prev = k;
-    }
-    end = prev;
-    return count;
-  };
+  auto walk = [&](int c, int& end) { return chain_from(line, c, max_jump, end); };
   // A piece across a gap of at most bridge_gap columns from a long chain, at that
   // chain's height there (not its slope: a steep piece is not bridged), continues it.
   auto same_height = [&](int a, int b) {

@@ -50,6 +50,7 @@ private:
   };
   bool measure_column(const Source& s, int col, int lo, int hi, float near, CentreLine& cl) noexcept;
   void refill_holes(const Source& s, CentreLine& cl) noexcept;
+  bool bridge(const Source& s, int a, int b, float va, float vb, CentreLine& cl) noexcept;
   void steger_refine(const common::ImageView& f, CentreLine& cl) const noexcept;
   void fill_points(const CentreLine& cl) noexcept;
 
@@ -63,6 +64,13 @@ private:
   int radius_ = 0;
 
   StripePoints points_;
+
+  // refill_holes: a hole's columns, kept while the stripe is sought under them.
+  static constexpr int kMaxHole = 64;      // columns
+  static constexpr int kIslandFactor = 2;  // a chain shorter than this x min_segment_points is an island
+  float saved_v_[kMaxHole] = {}, saved_u_[kMaxHole] = {}, saved_upper_[kMaxHole] = {}, saved_lower_[kMaxHole] = {},
+        saved_amplitude_[kMaxHole] = {};
+  CentreState saved_state_[kMaxHole] = {};
 };
 
 }  // namespace seamtrack::vision

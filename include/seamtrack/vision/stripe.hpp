@@ -61,6 +61,10 @@ void neighbour_criterion(CentreLine& line, int window, double max_jump) noexcept
 // a gap of at most bridge_gap columns (a plate piece cut off by dim columns).
 void chain_filter(CentreLine& line, double max_jump, int min_points, double min_fraction, int bridge_gap = 0) noexcept;
 
+// The chain chain_filter links from measured column c on: its point count, and its
+// last column in end.
+int chain_from(const CentreLine& line, int c, double max_jump, int& end) noexcept;
+
 // Fills gaps of at most max_gap columns between measured points linearly.
 void interpolate_gaps(CentreLine& line, int max_gap) noexcept;
 
