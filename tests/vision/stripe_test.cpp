@@ -147,6 +147,19 @@ TEST(ChainFilter, BridgesAShortPieceOnlyAtTheLongLinesHeightAcrossASmallGap) {
   EXPECT_EQ(bridged.state[100], CentreState::measured);
 }
 
+// chain_from follows the chain filter's links: across a missing column and a gentle
+// bend, not across a jump.
+TEST(ChainFrom, FollowsTheLinksAndStopsAtAJump) {
+  const float nan = NAN;
+  auto l = line_of({10, 10.5f, nan, 11.5f, 12, 13, 14, 30, 30.5f, 31});
+  for (std::size_t i = 0; i < l.v.size(); ++i) l.lower[i] = l.v[i] + 1.f, l.upper[i] = l.v[i] - 1.f;
+  int end = -1;
+  EXPECT_EQ(chain_from(l, 0, 3.0, end), 6);
+  EXPECT_EQ(end, 6);
+  EXPECT_EQ(chain_from(l, 7, 3.0, end), 3);
+  EXPECT_EQ(end, 9);
+}
+
 TEST(InterpolateGaps, FillsShortGapsAndKeepsLongOnes) {
   const float nan = NAN;
   auto l = line_of({10, 11, nan, nan, 14, 15, nan, nan, nan, nan, nan, nan, nan, 23});
