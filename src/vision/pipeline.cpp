@@ -37,7 +37,7 @@ Pipeline::Method Pipeline::make_method(VisionMethod name, const VisionSettings& 
       else
         m.locator = std::make_unique<VGrooveLocator>(cfg, width);
       break;
-    case JointType::multi_pass: m.locator = std::make_unique<MultiPassLocator>(cfg); break;
+    case JointType::multi_pass: m.locator = std::make_unique<MultiPassLocator>(cfg, width); break;
     case JointType::butt: m.locator = std::make_unique<ButtLocator>(cfg, width); break;
     case JointType::lap: m.locator = std::make_unique<LapLocator>(cfg, width); break;
     case JointType::fillet: m.locator = std::make_unique<FilletLocator>(cfg, width); break;
