@@ -27,6 +27,10 @@ constexpr double kMinWidthMm = 3.0, kMaxWidthMm = 60.0;
 // Holes longer than this many columns count as unseen; at most this share of the groove.
 constexpr double kHoleColumns = 1.5;
 constexpr double kMaxUnseen = 0.3;
+// A wall's column whose centre is this many main-line tolerances off the wall's line
+// does not show the wall; more than this many such columns: the outline is unknown.
+constexpr double kFoldTolerances = 4;
+constexpr int kMaxFoldColumns = 3;
 // A steep wall's drop: the top edge is in the hole it leaves, if no longer than this.
 constexpr double kMaxEdgeHole = 6;
 
@@ -82,6 +86,17 @@ bool MultiPassLocator::top_edge(const Polyline& m, const Line2& main, double sig
   const auto x = intersect(*plate_line, *wall_line);
   if (!x) return false;
   edge = *x;
+  // Down to its foot (the side's deepest depth) the wall's columns show the wall: a
+  // measured centre off its line there is a bead seen under an overhanging wall (the
+  // image folds) or a wall not seen at all; either way the groove's outline is unknown.
+  const Vec2 step = wall_line->dir * (wall_line->dir.dot(main.normal()) * sign > 0 ? 1.0 : -1.0);
+  const double per_px = sign * main.normal().dot(step);
+  const double foot_u = (edge + step * ((deepest - sign * main.distance(edge)) / std::max(per_px, 1e-9))).x();
+  int off = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    off += std::min(edge.x(), foot_u) < u[i] && u[i] < std::max(edge.x(), foot_u) &&
+           std::abs(wall_line->distance({u[i], v[i]})) > kFoldTolerances * cfg_.main_line_tolerance_px;
+  folded_ = folded_ || off > kMaxFoldColumns;
   return true;
 }
 
@@ -94,8 +109,10 @@ bool MultiPassLocator::locate(const LocatorInput& in, FrameResult& out) noexcept
     return no_features(out, "the profile rises above the plates' line (a raised block), not a groove");
   const double b1 = cs.items[0].uv.x(), b2 = cs.items[2].uv.x(), mid = 0.5 * (b1 + b2);
   Vec2 le, re;
+  folded_ = false;
   if (!top_edge(m, main, sign, b1, mid, -1, le) || !top_edge(m, main, sign, b2, mid, 1, re) || re.x() <= le.x() + 1)
     return no_features(out, "no top edge where a plate meets its wall on both sides of the groove");
+  if (folded_) return no_features(out, "a wall's columns show something else (a bead under the wall, or no wall)");
   // (32) between the edges against the line joining them, on the measured profile with
   // the edges as its ends (a dark wall top is the wall's line, not a cut corner).
   const Line2 ref{le, (re - le).normalized()};

@@ -26,6 +26,7 @@ private:
 
   FeatureSettings cfg_;
   std::vector<std::uint8_t> mask_;  // the points of one fit
+  bool folded_ = false;             // top_edge: a wall's columns do not show the wall
 };
 
 }  // namespace seamtrack::vision
