@@ -72,7 +72,8 @@ Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
   laser_c_ = scene_.optics.laser_origin_set ? scene_.optics.laser_origin_c : Vec3(-n / n.squaredNorm());
   // Which way is "further from the sensor" in the image (the skewed tail's side).
   const auto v0 = sensor_.end_effector_to_pixel(p), v1 = sensor_.end_effector_to_pixel(p - up);
-  far_is_down_ = !(v0 && v1) || v1->y() >= v0->y();
+  if (v0 && v1 && (*v1 - *v0).squaredNorm() > 0) far_dir_ = (*v1 - *v0).normalized();
+  far_is_down_ = far_dir_.y() >= 0;
 
   samples_.resize(kMaxSamples);
   reflected_.resize(kMaxSamples);

@@ -31,15 +31,22 @@ void Renderer::draw_column_gauss(int u, double v, double sn, double sf, double p
   }
 }
 
-void Renderer::draw_row_gauss(int v, double u, double sigma, double peak) noexcept {
+void Renderer::draw_row_gauss(int v, double u, double sn, double sf, double peak, bool far_right) noexcept {
   if (v < 0 || v >= h_ || peak <= 0) return;
-  const int u0 = std::max(0, int(std::floor(u - 3.5 * sigma))), u1 = std::min(w_ - 1, int(std::ceil(u + 3.5 * sigma)));
+  const double s_left = far_right ? sn : sf, s_right = far_right ? sf : sn;
+  const int u0 = std::max(0, int(std::floor(u - 3.5 * s_left))),
+            u1 = std::min(w_ - 1, int(std::ceil(u + 3.5 * s_right)));
   for (int x = u0; x <= u1; ++x) {
-    const double d = x - u;
+    const double d = x - u, s = d < 0 ? s_left : s_right;
     const std::size_t idx = std::size_t(v) * std::size_t(w_) + std::size_t(x);
-    light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d * d / (sigma * sigma))) * speckle_at(idx));
+    light_[idx] = std::max(light_[idx], float(peak * std::exp(-0.5 * d * d / (s * s))) * speckle_at(idx));
   }
 }
+
+// A steep piece of stripe (du/dv = its inverse slope in the image) has its far side where
+// far_dir_ points across it, as the column case's far_is_down_: the row's +u side is far
+// when far_dir_ lies on the same side of the stripe's image line as +u.
+bool Renderer::far_is_right(double du_dv) const noexcept { return far_dir_.x() - du_dv * far_dir_.y() > 0; }
 
 void Renderer::draw_disc(const Vec2& c, double sigma, double peak) noexcept {
   if (!(c.x() > -50 && c.x() < w_ + 50 && c.y() > -50 && c.y() < h_ + 50)) return;  // also keeps the int casts defined
@@ -106,12 +113,14 @@ void Renderer::draw_run(std::span<const Sample> run, float scale, float dv, cons
       }
     } else {
       const double stretch = std::sqrt(1 + (du / dvv) * (du / dvv));
+      const bool far_right = far_is_right(du / dvv);
       const int v0 = int(std::floor(std::min(pa.y(), pb.y()))) + 1, v1 = int(std::floor(std::max(pa.y(), pb.y())));
       for (int v = std::max(v0, 0); v <= std::min(v1, h_ - 1); ++v) {
         const double t = (v - pa.y()) / dvv;
         const Vec2 x(pa.x() + t * du, v);
-        draw_row_gauss(v, x.x(), (a.sigma + t * (b.sigma - a.sigma)) * stretch,
-                       (a.intensity + t * (b.intensity - a.intensity)) * scale * end_factor(x));
+        const double sg = (a.sigma + t * (b.sigma - a.sigma)) * stretch;
+        draw_row_gauss(v, x.x(), sg, sg * skew, (a.intensity + t * (b.intensity - a.intensity)) * scale * end_factor(x),
+                       far_right);
       }
     }
   }
@@ -135,7 +144,8 @@ void Renderer::draw_run(std::span<const Sample> run, float scale, float dv, cons
       for (int v = step > 0 ? int(std::floor(p.y())) + 1 : int(std::ceil(p.y())) - 1;; v += step) {
         const double d = (v - p.y()) / t.y();
         if (d > 4 * sg || v < -1 || v > h_) break;
-        draw_row_gauss(v, p.x() + d * t.x(), sg / std::abs(t.y()), tail(d));
+        draw_row_gauss(v, p.x() + d * t.x(), sg / std::abs(t.y()), sg * skew / std::abs(t.y()), tail(d),
+                       far_is_right(t.x() / t.y()));
       }
     }
   }

@@ -127,7 +127,8 @@ private:
   void draw_samples(std::span<const Sample> s, float scale, float dv) noexcept;
   void draw_run(std::span<const Sample> run, float scale, float dv, const double level[2]) noexcept;
   void draw_column_gauss(int u, double v, double sigma_near, double sigma_far, double peak, bool far_is_down) noexcept;
-  void draw_row_gauss(int v, double u, double sigma, double peak) noexcept;
+  void draw_row_gauss(int v, double u, double sigma_near, double sigma_far, double peak, bool far_is_right) noexcept;
+  bool far_is_right(double du_dv) const noexcept;
   void draw_disc(const geometry::Vec2& c, double sigma, double peak) noexcept;
   void draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept;
   void draw_dropouts(std::uint64_t seed, GroundTruth& gt) noexcept;
@@ -147,6 +148,9 @@ private:
   geometry::Vec3 plane_n_w_ = geometry::Vec3::Zero();  // laser plane n . p + plane_d_w_ = 0 (world)
   double plane_d_w_ = 0, plane_slope_ = 1;
   double seam_s_ = 0;
+  // Image direction of "further from the sensor" at the nominal seam point: the laser
+  // plane's down (-up) projected; the skewed tail lies on the side of the stripe it points to.
+  geometry::Vec2 far_dir_{0, 1};
   bool far_is_down_ = true;
   Profile profile_{};
   std::array<geometry::Vec2, Profile::kMaxDefining> defining_px_{};  // the defining points in the image
