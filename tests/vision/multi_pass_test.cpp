@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "random_eval.hpp"
 #include "seamtrack/sim/random_scene.hpp"
 #include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/vision/pipeline.hpp"
@@ -20,25 +21,13 @@ constexpr std::uint64_t kTuningSeed = 1;
 constexpr std::uint64_t kFirstIndex = 500000;  // clear of the evaluation tool's indices
 constexpr int kScenes = 30, kNegativeScenes = 15;
 
-// The extractor as the random evaluation runs it: a skewed stripe measured by crossings,
-// Steger on steep columns only.
+// The extractor as the random evaluation runs it.
 vision::FrameResult run(const sim::Scene& scene, sim::GroundTruth& gt) {
-  constexpr double kSteepOnly = 1.0, kNeverWide = 100;
   sim::Renderer renderer(scene);
   gt = renderer.make_ground_truth();
   cv::Mat frame(renderer.height(), renderer.width(), CV_8UC1);
   renderer.render_frame(0, {frame.data, frame.cols, frame.rows, static_cast<std::ptrdiff_t>(frame.step)}, gt);
-  vision::VisionSettings vc;
-  vc.joint = vision::JointType::multi_pass;
-  vc.roi.enabled = false;
-  vc.gating.enabled = false;
-  if (scene.optics.skew != 1.0) {
-    vc.stripe.centre = vision::StripeCentre::crossings;
-    vc.stripe.skew = scene.optics.skew;
-    vc.stripe.steger_wide_px = kNeverWide;
-    vc.stripe.steger_steep_slope = kSteepOnly;
-  }
-  vision::Pipeline p(vc, scene.sensor);
+  vision::Pipeline p(test::still_settings(vision::JointType::multi_pass, scene), scene.sensor);
   vision::FrameResult r = p.make_result();
   p.process(frame, r);
   return r;

@@ -37,24 +37,6 @@ std::vector<vision::JointType> extractor_families() {
   return v;
 }
 
-// The extractor as a user runs it on independent stills with a calibrated sensor: the
-// stripe's skew measured (docs/calibration.md, step 3b) and, when skewed, the crossings
-// centre with Steger kept to steep columns (docs/vision.md).
-vision::VisionSettings settings_for(vision::JointType joint, const sim::Scene& scene) {
-  constexpr double kSteepOnly = 1.0, kNeverWide = 100;
-  vision::VisionSettings vc;
-  vc.joint = joint;
-  vc.roi.enabled = false;
-  vc.gating.enabled = false;
-  if (scene.optics.skew != 1.0) {
-    vc.stripe.centre = vision::StripeCentre::crossings;
-    vc.stripe.skew = scene.optics.skew;
-    vc.stripe.steger_wide_px = kNeverWide;
-    vc.stripe.steger_steep_slope = kSteepOnly;
-  }
-  return vc;
-}
-
 double rel(double measured, double truth) { return (measured - truth) / truth; }
 
 struct Frame {
@@ -124,7 +106,7 @@ void score(const Frame& f, const vision::FrameResult& r, Score& s, EvalReport& r
 void negatives(const sim::Scene& scene, const Frame& f, const std::vector<vision::JointType>& families,
                const std::string& kind, const std::string& label, bool verbose, EvalReport& report) {
   for (const auto v : families) {
-    vision::Pipeline p(settings_for(v, scene), scene.sensor);
+    vision::Pipeline p(still_settings(v, scene), scene.sensor);
     auto r = p.make_result();
     p.process(f.image, r);
     Score& s = report.negatives[{kind, std::string(vision::to_string(v))}];
@@ -151,6 +133,24 @@ std::string bin(double x, std::initializer_list<double> edges, const char* unit)
 }
 
 }  // namespace
+
+// The extractor as a user runs it on independent stills with a calibrated sensor: the
+// stripe's skew measured (docs/calibration.md, step 3b) and, when skewed, the crossings
+// centre with Steger kept to steep columns (docs/vision.md).
+vision::VisionSettings still_settings(vision::JointType joint, const sim::Scene& scene) {
+  constexpr double kSteepOnly = 1.0, kNeverWide = 100;
+  vision::VisionSettings vc;
+  vc.joint = joint;
+  vc.roi.enabled = false;
+  vc.gating.enabled = false;
+  if (scene.optics.skew != 1.0) {
+    vc.stripe.centre = vision::StripeCentre::crossings;
+    vc.stripe.skew = scene.optics.skew;
+    vc.stripe.steger_wide_px = kNeverWide;
+    vc.stripe.steger_steep_slope = kSteepOnly;
+  }
+  return vc;
+}
 
 std::optional<sim::JointType> sim_joint_named(std::string_view name) {
   for (const auto j : sim::kJointTypes)
@@ -216,7 +216,7 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
     ++report.unsupported[std::string(sim::to_string(it.joint))];
     return;
   }
-  vision::Pipeline p(settings_for(*family, rs.scene), rs.scene.sensor);
+  vision::Pipeline p(still_settings(*family, rs.scene), rs.scene.sensor);
   auto r = p.make_result();
   p.process(f.image, r);
   if (o.centre_line) report.centre_line.add(rs.draw, label, score_centre_line(r.centre, f.truth));

@@ -13,6 +13,7 @@
 
 #include "centre_line_score.hpp"
 #include "seamtrack/sim/scene.hpp"
+#include "seamtrack/vision/settings.hpp"
 
 namespace seamtrack::test {
 
@@ -73,6 +74,10 @@ struct EvalReport {
 
   void add(const EvalReport& other);
 };
+
+// The extractor as the evaluation runs it on a still of `scene` (docs/vision.md,
+// "Tuning and evaluation"): the family, ROI and gate off, the sensor's calibrated profile.
+vision::VisionSettings still_settings(vision::JointType joint, const sim::Scene& scene);
 
 // A simulated joint type by its scene spelling ("v_groove", ...).
 std::optional<sim::JointType> sim_joint_named(std::string_view name);
