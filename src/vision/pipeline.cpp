@@ -9,6 +9,7 @@
 #include "seamtrack/vision/butt_locator.hpp"
 #include "seamtrack/vision/fillet_locator.hpp"
 #include "seamtrack/vision/geometric_centre.hpp"
+#include "seamtrack/vision/joint_classifier.hpp"
 #include "seamtrack/vision/lap_locator.hpp"
 #include "seamtrack/vision/multi_pass_locator.hpp"
 #include "seamtrack/vision/outside_corner_locator.hpp"
@@ -22,28 +23,34 @@ common::ImageView view_of(const cv::Mat& m) noexcept {
   return {m.ptr<std::uint8_t>(0), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step[0])};
 }
 
+std::unique_ptr<JointLocator> Pipeline::make_locator(JointType joint, const VisionSettings& cfg, int width) {
+  const bool centre = cfg.method == VisionMethod::geometric_centre;
+  switch (joint) {
+    case JointType::v_groove:
+      if (centre) return std::make_unique<VGrooveBorderLocator>(cfg, width);
+      return std::make_unique<VGrooveLocator>(cfg, width);
+    case JointType::multi_pass: return std::make_unique<MultiPassLocator>(cfg, width);
+    case JointType::butt: return std::make_unique<ButtLocator>(cfg, width);
+    case JointType::lap: return std::make_unique<LapLocator>(cfg, width);
+    case JointType::fillet: return std::make_unique<FilletLocator>(cfg, width);
+    case JointType::outside_corner: return std::make_unique<OutsideCornerLocator>(cfg, width);
+    case JointType::bevel: return std::make_unique<BevelLocator>(cfg, width);
+    case JointType::automatic: return std::make_unique<JointClassifier>(cfg, width, &Pipeline::make_locator);
+    case JointType::none: break;
+  }
+  throw Error("vision: joint 'none' is a result, not a joint to look for");
+}
+
 Pipeline::Method Pipeline::make_method(VisionMethod name, const VisionSettings& cfg, int width, int height) {
   Method m;
   m.name = name;
-  const bool centre = name == VisionMethod::geometric_centre;
-  if (centre)
+  VisionSettings for_method = cfg;
+  for_method.method = name;
+  if (name == VisionMethod::geometric_centre)
     m.finder = std::make_unique<GeometricCentreFinder>(cfg.features, width, height);
   else
     m.finder = std::make_unique<SecondDifferenceFinder>(cfg.features, width, height);
-  switch (cfg.joint) {
-    case JointType::v_groove:
-      if (centre)
-        m.locator = std::make_unique<VGrooveBorderLocator>(cfg, width);
-      else
-        m.locator = std::make_unique<VGrooveLocator>(cfg, width);
-      break;
-    case JointType::multi_pass: m.locator = std::make_unique<MultiPassLocator>(cfg, width); break;
-    case JointType::butt: m.locator = std::make_unique<ButtLocator>(cfg, width); break;
-    case JointType::lap: m.locator = std::make_unique<LapLocator>(cfg, width); break;
-    case JointType::fillet: m.locator = std::make_unique<FilletLocator>(cfg, width); break;
-    case JointType::outside_corner: m.locator = std::make_unique<OutsideCornerLocator>(cfg, width); break;
-    case JointType::bevel: m.locator = std::make_unique<BevelLocator>(cfg, width); break;
-  }
+  m.locator = make_locator(cfg.joint, for_method, width);
   return m;
 }
 
@@ -55,6 +62,7 @@ Pipeline::Pipeline(const VisionSettings& vision, const geometry::SensorSettings&
       previous_(vision.preprocess.temporal_min, sensor.width, sensor.height),
       preprocess_(vision.preprocess, sensor.width, sensor.height),
       centre_line_(vision, sensor.width, sensor.height),
+      validator_(vision, sensor.width),
       tracker_(vision.roi, vision.gating, sensor.width, sensor.height) {
   if (cfg_.method == VisionMethod::geometric_centre &&
       !(cfg_.joint == JointType::v_groove || cfg_.joint == JointType::multi_pass))
@@ -117,6 +125,7 @@ void Pipeline::process(const common::ImageView& f, FrameResult& out) noexcept {
   } else if (out.status == Status::ok) {
     tracker_.gate(out);
   }
+  if (!out.ok()) out.feature_count = 0;  // a refused reading reports no feature
   tracker_.update_roi(out);
   // Only the rows the next frame will search: the ROI band, or everything.
   if (const RegionOfInterest* next = tracker_.roi())
@@ -131,7 +140,7 @@ void Pipeline::run(const common::ImageView& f, const RegionOfInterest* roi, Fram
   out.reason = "";
   out.feature_count = 0;
   out.has_main_line = false;
-  out.gap_mm = out.mismatch_mm = out.area_mm2 = out.width_mm = kNaN;
+  out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
   out.joint = cfg_.joint;
   using Clock = std::chrono::steady_clock;
   auto t = Clock::now();
@@ -169,6 +178,8 @@ bool Pipeline::read_joint(const common::ImageView& f, Method& m, FrameResult& ou
   out.feature_count = 0;
   const LocatorInput in{f, sensor_, points.measured, candidates_, preprocess_.background()};
   if (!m.locator->locate(in, out)) return false;
+  // The classifier validated the family it picked.
+  if (cfg_.joint != JointType::automatic && !validator_.check(in, cfg_.joint, out)) return false;
   return triangulate(out);
 }
 
@@ -187,9 +198,6 @@ bool Pipeline::triangulate(FrameResult& out) const noexcept {
     return false;
   }
   out.seam.xyz = hit.point;
-  double conf = 1;
-  for (std::size_t i = 0; i < out.feature_count; ++i) conf = std::min(conf, out.features[i].confidence);
-  out.seam.confidence = conf;
   out.seam.name = out.feature_count ? out.features[out.feature_count - 1].name : FeatureName::root;
   out.status = Status::ok;
   return true;

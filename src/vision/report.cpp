@@ -30,11 +30,9 @@ std::string to_json_line(const std::string& image, const FrameResult& r) {
                        {"z", round_to(f.xyz.z(), 1e-4)},
                        {"confidence", round_to(f.confidence, 1e-3)}});
     }
-    j["seam"] = {{"u", round_to(r.seam.uv.x(), 1e-3)},
-                 {"v", round_to(r.seam.uv.y(), 1e-3)},
-                 {"x", round_to(r.seam.xyz.x(), 1e-4)},
-                 {"y", round_to(r.seam.xyz.y(), 1e-4)},
-                 {"z", round_to(r.seam.xyz.z(), 1e-4)}};
+    j["seam"] = {{"u", round_to(r.seam.uv.x(), 1e-3)},  {"v", round_to(r.seam.uv.y(), 1e-3)},
+                 {"x", round_to(r.seam.xyz.x(), 1e-4)}, {"y", round_to(r.seam.xyz.y(), 1e-4)},
+                 {"z", round_to(r.seam.xyz.z(), 1e-4)}, {"confidence", round_to(r.seam.confidence, 1e-3)}};
   } else {
     j["seam"] = nullptr;
   }

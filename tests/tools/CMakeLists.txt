@@ -21,3 +21,6 @@ add_test(NAME seam-extract.MeasureProfile COMMAND bash ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(seam-extract.MeasureProfile PROPERTIES LABELS "vision" TIMEOUT 120)
 add_test(NAME seam-render.Random COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_render_random.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(seam-render.Random PROPERTIES LABELS "sim" TIMEOUT 120)
+add_test(NAME seam-extract.Stills COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_extract_stills.sh
+         ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(seam-extract.Stills PROPERTIES LABELS "vision" TIMEOUT 120)

@@ -5,7 +5,7 @@ seamtrack_test(vision_tests
 # Accuracy and allocation tests on the simulator's frames and ground truth.
 seamtrack_test(vision_sim_tests
   SOURCES accuracy_test.cpp groove_test.cpp joint_family_test.cpp multi_pass_test.cpp no_alloc_sim_test.cpp
-          stripe_profile_test.cpp centre_line_fidelity_test.cpp
+          stripe_profile_test.cpp centre_line_fidelity_test.cpp validity_test.cpp
   DEPS seamtrack_alloc_counter seamtrack_vision seamtrack_vision_eval seamtrack_sim seamtrack_config OpenCV::core
   LABELS vision)
 # The real frames are test data outside the product (their licence is unclear): read

@@ -24,6 +24,8 @@ inline const char* sim_joint(vision::JointType j) {
       return "{type: multi_pass, included_angle_deg: 60, depth: 10, beads: {count: 2, fill: 4}}";
     case vision::JointType::outside_corner: return "{type: outside_corner, included_angle_deg: 90}";
     case vision::JointType::bevel: return "";  // the simulator's bevel joint: not yet
+    case vision::JointType::automatic:
+    case vision::JointType::none: break;  // not a scene's joint
   }
   return "";
 }

@@ -1,6 +1,8 @@
-// seam-extract --config C.yaml [--method M] [--joint J] [--overlay DIR] IMAGE...
-// Runs the feature extractor over images in order (as a frame sequence) and
-// prints one JSON object per image, one per line.
+// seam-extract --config C.yaml [--method M] [--joint J] [--sequence] [--overlay DIR] IMAGE...
+// Runs the feature extractor on each image as a still of its own (the pipeline reset
+// before each: no temporal minimum, ROI or gate carried over), or with --sequence on
+// the images in order as the frames of one pass, and prints one JSON object per image,
+// one per line.
 // seam-extract --config C.yaml --measure-profile IMAGE...: instead, measures the
 // stripe's skew on the columns the extractor found (docs/vision.md) and prints it
 // with a `stripe: {skew: X}` config line.
@@ -44,17 +46,21 @@ int main(int argc, char** argv) {
   CLI::App app{"seam-extract: laser-stripe seam features, one JSON line per image"};
   std::string config_path, method_name, joint_name, overlay_dir;
   int overlay_width = 0;
-  bool measure_profile = false;
+  bool measure_profile = false, sequence = false;
   std::vector<std::string> images;
   app.add_option("--config", config_path, "seamtrack YAML configuration (sensor and vision sections)")->required();
   app.add_option("--method", method_name, "second-difference | geometric-centre | auto (overrides vision.method)");
-  app.add_option("--joint", joint_name, "v-groove | butt | lap | fillet | multi-pass (overrides vision.joint)");
+  app.add_option(
+      "--joint", joint_name,
+      "v-groove | butt | lap | fillet | multi-pass | auto (overrides vision.joint; auto: classified per image)");
+  app.add_flag("--sequence", sequence,
+               "the images are the frames of one pass, in order (temporal minimum, ROI, gate); default: independent");
   app.add_option("--overlay", overlay_dir, "write each frame with stripe centre, main line and features here");
   app.add_option("--overlay-width", overlay_width, "downscale overlays to at most this width (0: full size)");
   app.add_flag(
       "--measure-profile", measure_profile,
       "print the stripe's measured skew (+v over -v side width, 0.8/0.3 level crossings) instead of JSON lines");
-  app.add_option("images", images, "8-bit PNG/BMP frames, processed in order as a sequence")->required();
+  app.add_option("images", images, "8-bit PNG/BMP frames")->required();
   CLI11_PARSE(app, argc, argv);
 
   seamtrack::config::Config cfg;
@@ -76,7 +82,7 @@ int main(int argc, char** argv) {
   if (!joint_name.empty()) {
     const auto j = seamtrack::vision::parse_joint_type(joint_name);
     if (!j) {
-      std::fprintf(stderr, "seam-extract: --joint: '%s' is not v-groove, butt, lap, fillet or multi-pass\n",
+      std::fprintf(stderr, "seam-extract: --joint: '%s' is not v-groove, butt, lap, fillet, multi-pass or auto\n",
                    joint_name.c_str());
       return 2;
     }
@@ -109,6 +115,7 @@ int main(int argc, char** argv) {
         continue;
       }
       if (!grey.isContinuous()) grey = grey.clone();
+      if (!sequence) pipeline.reset();  // a still: nothing of the previous image carries over
       pipeline.process(grey, result);
       if (measure_profile) {
         meter.add(seamtrack::vision::view_of(grey), result);

@@ -21,6 +21,7 @@
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/preprocess.hpp"
 #include "seamtrack/vision/result.hpp"
+#include "seamtrack/vision/seam_validator.hpp"
 #include "seamtrack/vision/settings.hpp"
 #include "seamtrack/vision/temporal_minimum.hpp"
 #include "seamtrack/vision/tracker.hpp"
@@ -57,6 +58,7 @@ private:
     std::unique_ptr<CandidateFinder> finder;
     std::unique_ptr<JointLocator> locator;
   };
+  static std::unique_ptr<JointLocator> make_locator(JointType joint, const VisionSettings& cfg, int width);
   static Method make_method(VisionMethod name, const VisionSettings& cfg, int width, int height);
 
   void run(const common::ImageView& f, const RegionOfInterest* roi, FrameResult& out) noexcept;
@@ -74,6 +76,7 @@ private:
   std::array<Method, 2> methods_;
   std::size_t method_count_ = 0;
   CornerCandidates candidates_;
+  SeamValidator validator_;
   Tracker tracker_;
 };
 

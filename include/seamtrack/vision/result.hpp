@@ -54,12 +54,12 @@ struct FrameResult {
   Status status = Status::no_stripe;
   const char* reason = "";                                // a literal; empty when ok
   VisionMethod method = VisionMethod::second_difference;  // the method that produced the features
-  JointType joint = JointType::v_groove;
+  JointType joint = JointType::v_groove;                  // the family read (auto: the classifier's pick, or none)
   std::array<Feature, kMaxFeatures> features{};
   std::size_t feature_count = 0;
   Feature seam{};  // the point to track
-  double gap_mm = kNaN, mismatch_mm = kNaN, area_mm2 = kNaN;
-  double width_mm = kNaN;
+  // Root opening, groove top width, high-low (lap: step), cross-section (docs/vision.md).
+  double gap_mm = kNaN, width_mm = kNaN, mismatch_mm = kNaN, area_mm2 = kNaN;
   Line2 main_line{};  // image coordinates
   bool has_main_line = false;
   bool roi_used = false;      // searched only the tracked region of interest

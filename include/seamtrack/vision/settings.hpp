@@ -10,7 +10,9 @@
 namespace seamtrack::vision {
 
 enum class VisionMethod { second_difference, geometric_centre, automatic };
-enum class JointType { v_groove, butt, lap, fillet, multi_pass, outside_corner, bevel };
+// `automatic` (config `auto`): the classifier picks the family per frame; `none` is a
+// result only (the classifier found no joint the catalogue explains).
+enum class JointType { v_groove, butt, lap, fillet, multi_pass, outside_corner, bevel, automatic, none };
 // How the sub-pixel centre of a column's main peak is taken (docs/vision.md).
 enum class StripeCentre { centroid, crossings };
 
@@ -33,6 +35,8 @@ constexpr std::string_view to_string(JointType j) noexcept {
     case JointType::multi_pass: return "multi-pass";
     case JointType::outside_corner: return "outside-corner";
     case JointType::bevel: return "bevel";
+    case JointType::automatic: return "auto";
+    case JointType::none: return "none";
   }
   return "?";
 }
@@ -53,7 +57,7 @@ constexpr std::optional<VisionMethod> parse_vision_method(std::string_view name)
 
 constexpr std::optional<JointType> parse_joint_type(std::string_view name) noexcept {
   for (auto j : {JointType::v_groove, JointType::butt, JointType::lap, JointType::fillet, JointType::multi_pass,
-                 JointType::outside_corner, JointType::bevel})
+                 JointType::outside_corner, JointType::bevel, JointType::automatic})
     if (to_string(j) == name) return j;
   return std::nullopt;
 }
@@ -133,6 +137,8 @@ struct VisionSettings {
   RoiSettings roi{};
   FeatureSettings features{};
   GatingSettings gating{};
+  // A seam point whose confidence is below this is refused (docs/vision.md "Validity").
+  double min_confidence = 0.2;
 };
 
 }  // namespace seamtrack::vision

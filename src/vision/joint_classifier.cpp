@@ -1,0 +1,75 @@
+#include "seamtrack/vision/joint_classifier.hpp"
+
+#include <algorithm>
+
+#include "seamtrack/vision/corner_fit.hpp"
+
+namespace seamtrack::vision {
+
+namespace {
+// Score lost per fitted piece beyond two (a V-groove's four lines explain a fillet's
+// stripe as well as its two do).
+constexpr double kPiecePenalty = 0.01;
+// The winner must beat a reading of another family with a different seam point by this
+// much, else the frame is ambiguous.
+constexpr double kMargin = 0.03;
+// Readings whose seam points are this close agree (px).
+constexpr double kSameSeamPx = 2.0;
+}  // namespace
+
+JointClassifier::JointClassifier(const VisionSettings& config, int width, Factory make)
+    : validator_(config, width),
+      explainer_(config.features, width),
+      window_px_(kCornerWindowArms * config.features.d2_step_px) {
+  for (std::size_t i = 0; i < kFamilies.size(); ++i) locators_[i] = make(kFamilies[i], config, width);
+}
+
+void JointClassifier::save(const FrameResult& out, Reading& r) noexcept {
+  r.features = out.features, r.feature_count = out.feature_count, r.seam = out.seam;
+  r.gap_mm = out.gap_mm, r.width_mm = out.width_mm, r.mismatch_mm = out.mismatch_mm, r.area_mm2 = out.area_mm2;
+}
+
+void JointClassifier::restore(const Reading& r, FrameResult& out) noexcept {
+  out.features = r.features, out.feature_count = r.feature_count, out.seam = r.seam;
+  out.gap_mm = r.gap_mm, out.width_mm = r.width_mm, out.mismatch_mm = r.mismatch_mm, out.area_mm2 = r.area_mm2;
+}
+
+bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept {
+  int best = -1;
+  for (std::size_t i = 0; i < kFamilies.size(); ++i) {
+    Reading& r = readings_[i];
+    r.score = -1;
+    out.feature_count = 0;
+    out.status = Status::ok;
+    out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
+    if (!locators_[i]->locate(in, out) || !validator_.check(in, kFamilies[i], out)) continue;
+    double breaks[kMaxFeatures];
+    for (std::size_t f = 0; f < out.feature_count; ++f) breaks[f] = out.features[f].uv.x();
+    std::sort(breaks, breaks + out.feature_count);
+    const Explanation ex = explainer_.explain(in.measured, breaks, static_cast<int>(out.feature_count), window_px_);
+    r.score = ex.fraction - kPiecePenalty * std::max(0, ex.pieces - 2);
+    save(out, r);
+    if (best < 0 || r.score > readings_[static_cast<std::size_t>(best)].score) best = static_cast<int>(i);
+  }
+  out.feature_count = 0;
+  if (best < 0) {
+    out.joint = JointType::none;
+    return no_features(out, "auto: no family of the catalogue explains the stripe");
+  }
+  const Reading& b = readings_[static_cast<std::size_t>(best)];
+  for (std::size_t i = 0; i < kFamilies.size(); ++i) {
+    const Reading& r = readings_[i];
+    if (static_cast<int>(i) == best || r.score < 0) continue;
+    if (r.score > b.score - kMargin && (r.seam.uv - b.seam.uv).norm() > kSameSeamPx) {
+      out.joint = JointType::none;
+      return no_features(out, "auto: two families explain the stripe equally well");
+    }
+  }
+  restore(b, out);
+  out.joint = kFamilies[static_cast<std::size_t>(best)];
+  out.status = Status::ok;
+  out.reason = "";
+  return true;
+}
+
+}  // namespace seamtrack::vision
