@@ -23,7 +23,7 @@ constexpr double kMinExplained = 0.75;
 // A feature's distance from the stripe: within this many neighbour-criterion jumps of
 // a measured centre, or of the chord across the hole it lies in (sim laps: a hidden root
 // 7-10 px from the lower plate's visible end).
-constexpr double kReachJumps = 4.0;
+constexpr double kReachJumps = 4.0;  // a hidden lap root: twice this from its step
 // A step: consecutive centres this many neighbour-criterion jumps off the stripe's
 // running slope (over kSlopePoints points; a steep wall keeps its slope).
 constexpr double kStepJumps = 3.0;
@@ -38,6 +38,8 @@ constexpr double kMaxButtBend = 20;
 // first seen: occlusion, laser shadow) (real frames: a butt gap 10 px with 11 px
 // high-low; lap steps 18-75 px over 0-5 px; simulated: laps 30 px over 17).
 constexpr double kMaxButtStepRatio = 1.0;
+// Below this a step across a break is no step (a closed butt seam's line), mm.
+constexpr double kMinStepMm = 0.3;
 // The catalogue's largest butt gap (3 mm) with margin, mm along the plates: a longer
 // dark stretch is dirt or a dropout, not a gap (through the laser plane: nominal on
 // frames read with a placeholder calibration).
@@ -105,12 +107,15 @@ bool SeamValidator::check(const LocatorInput& in, JointType joint, FrameResult& 
     return (p - (a + t * ab)).norm() <= reach_px_;
   };
   const auto reached = [&](const Vec2& p) { return on_stripe(in.measured, p) || (edges && between_edges(p)); };
+  // A lap's root may be hidden under its edge: lap_implausible checks it against the step.
+  const auto hidden = [&](const Feature& f) { return joint == JointType::lap && f.name == FeatureName::root; };
   for (std::size_t i = 0; i < out.feature_count; ++i) {
-    if (!reached(out.features[i].uv))
+    if (!hidden(out.features[i]) && !reached(out.features[i].uv))
       return no_features(out, "a feature lies off the measured stripe (glare or a reflection, not the surface)");
     breaks[n++] = out.features[i].uv.x();
   }
-  if (!reached(out.seam.uv)) return no_features(out, "the seam point lies off the measured stripe");
+  if (joint != JointType::lap && !reached(out.seam.uv))
+    return no_features(out, "the seam point lies off the measured stripe");
   if (n == 0) breaks[n++] = out.seam.uv.x();
   std::sort(breaks, breaks + n);
   explanation_ = explainer_.explain(in.measured, breaks, n, window_px_);
@@ -210,9 +215,15 @@ const char* SeamValidator::lap_implausible(const LocatorInput& in, const FrameRe
         break;
       }
   }
+  // The hidden root lies by the step, between the edge and where the lower plate is seen.
+  const Vec2 ab = seen_first - edge->uv;
+  const double t = std::clamp((root->uv - edge->uv).dot(ab) / std::max(ab.squaredNorm(), 1e-9), 0.0, 1.0);
+  if ((root->uv - (edge->uv + t * ab)).norm() > 2 * reach_px_)
+    return "lap: the root lies off the step (glare or a reflection, not the surface)";
   double along = 0, across = 0;
   if (!offset(in, lower, edge->uv, seen_first, along, across)) return "lap: the features do not triangulate";
-  if (across <= kMaxButtStepRatio * along) return "lap: a gap between plates in one plane (a butt), not a step";
+  if (across <= std::max(kMaxButtStepRatio * along, kMinStepMm))
+    return "lap: a gap between plates in one plane (a butt), not a step";
   // The lower plate runs on straight beyond the step over a fit window: a groove's wall
   // read as a step meets the far plate within it.
   const double step[2] = {std::min(edge->uv.x(), root->uv.x()), std::max(edge->uv.x(), root->uv.x())};
@@ -228,12 +239,19 @@ const char* SeamValidator::lap_implausible(const LocatorInput& in, const FrameRe
     back_down += beyond && std::abs(lower.distance({u[i], in.measured.v[i]})) <= down_tol;
   }
   if (back_down >= min_segment_points_) return "lap: the stripe steps back down to the lower plate (a raised block)";
-  // The root is inferred hidden under the edge: the lower plate cannot be seen there.
+  // The root is inferred hidden under the edge: no lower surface (a centre on the root's
+  // side of the upper plate's line, at least half the step off it) can be seen there.
+  const Line2& upper = upper_left ? explanation_.first : explanation_.last;
+  const double drop = upper.distance(root->uv);
+  const auto below_upper = [&](const Vec2& p) {
+    const double d = upper.distance(p);
+    return d * drop > 0 && std::abs(d) >= 0.5 * std::abs(drop);
+  };
   const double a = std::min(edge->uv.x(), root->uv.x()) + reach_px_;
   const double b = std::max(edge->uv.x(), root->uv.x()) - reach_px_;
   int seen = 0;
   for (std::size_t i = 0; i < in.measured.size; ++i)
-    seen += in.measured.u[i] > a && in.measured.u[i] < b && std::abs(in.measured.v[i] - root->uv.y()) <= reach_px_;
+    seen += u[i] > a && u[i] < b && below_upper(Vec2(u[i], in.measured.v[i]));
   if (seen >= min_segment_points_) return "lap: the lower plate is seen where the root is inferred hidden";
   return nullptr;
 }
@@ -282,7 +300,8 @@ const char* SeamValidator::implausible(const LocatorInput& in, JointType joint, 
       if (!le || !re) return "butt: no edges";
       double along = 0, across = 0;
       if (!offset(in, first, le->uv, re->uv, along, across)) return "butt: the edges do not triangulate";
-      if (across > kMaxButtStepRatio * along) return "butt: a step across the break, not a gap (a lap)";
+      if (across > std::max(kMaxButtStepRatio * along, kMinStepMm))
+        return "butt: a step across the break, not a gap (a lap)";
       if (along > kMaxButtGapMm) return "butt: the break is longer than a butt gap (dirt or a dropout)";
       return nullptr;
     }
