@@ -306,22 +306,6 @@ const char* SeamValidator::implausible(const LocatorInput& in, JointType joint, 
       return nullptr;
     }
     case JointType::lap: return lap_implausible(in, out);
-    case JointType::multi_pass: {
-      // §5.2's centre foot lies on the main vector over the groove: the profile under it
-      // must be farther from the camera (a groove, not a hump).
-      const double* u = in.measured.u.data();
-      const auto k = static_cast<std::size_t>(std::lower_bound(u, u + in.measured.size, out.seam.uv.x()) - u);
-      if (k >= in.measured.size) return "multi-pass: no profile under the centre";
-      if (le && re && !(le->uv.x() < out.seam.uv.x() && out.seam.uv.x() < re->uv.x()))
-        return "multi-pass: the centre is not between the groove's borders";
-      if (!at({u[k], in.measured.v[k]}, c) || !at(out.seam.uv, l)) return "multi-pass: the centre does not triangulate";
-      if (c.norm() <= l.norm()) return "multi-pass: the profile is not below its main vector (a hump, not a groove)";
-      // Both borders on the plates' surface: one line through the plate on either side.
-      if (le && re &&
-          (std::abs(first.distance(re->uv)) > 2 * reach_px_ || std::abs(last.distance(le->uv)) > 2 * reach_px_))
-        return "multi-pass: the plates beside the groove are not one surface";
-      return nullptr;
-    }
     default: return nullptr;
   }
 }
