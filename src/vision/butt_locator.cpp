@@ -22,6 +22,19 @@ constexpr int kDarkLineAround = 8;       // find_dark_line: the light around it 
 constexpr double kMaxGapMm = 6;          // twice the catalogue's widest gap: wider is stripe missing, not a gap
 constexpr double kMaxClosedLineMm = 1;   // a closed seam's dark line: at most this wide ...
 constexpr double kClosedLitShare = 0.8;  // ... with its faint stripe on the plates' line in this share of it
+constexpr double kRivalHole = 0.5;       // another hole at least this share of the gap's width: which is the gap?
+
+// Another hole in the stripe, beside the one between left_end and right_start, at least
+// kRivalHole of its width and min_gap_px: a dirt patch or a dropout looks like a gap in
+// one frame, and two of them leave no way to tell which one is the joint.
+bool rival_hole(const Polyline& m, const FeatureSettings& cfg, int left_end, int right_start) noexcept {
+  const double* u = m.u.data();
+  const double width = u[uz(right_start)] - u[uz(left_end)];
+  const double least = std::max(double(cfg.min_gap_px), kRivalHole * width);
+  for (std::size_t i = 1; i < m.size; ++i)
+    if (static_cast<int>(i) != right_start && u[i] - u[i - 1] - 1 >= least) return true;
+  return false;
+}
 }  // namespace
 
 ButtLocator::ButtLocator(const VisionSettings& config, int width)
@@ -113,6 +126,8 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
   if (!find_break(in.measured, cfg_, kHolesOnly, le, rs) && !find_dark_line(in, le, rs))
     return no_features(out, "butt: no gap in the stripe");
+  if (rival_hole(in.measured, cfg_, le, rs))
+    return no_features(out, "butt: more than one gap in the stripe (dirt or a dropout beside the joint)");
   StripePieces p;
   if (!pieces_.fit(in, le, rs, false, p, out)) return false;
   Vec2 a = p.ends[0], b = p.ends[1];
