@@ -38,7 +38,8 @@ vision:
   #   seam-render --scene config/scenes/weld_v_groove_welding.yaml --out F --frames 100
   #   seam-extract --config config/sim-welding.yaml --measure-profile F/frame_*.png
   # -> skew 1.658, spread 0.662 over 37980 columns of 100 frames.
-  stripe: {centre: crossings, skew: 1.66, steger_wide_px: 100, steger_steep_slope: 1.0}
+  # Steger off: its symmetric ridge point takes a skewed stripe's tail, steep or not.
+  stripe: {centre: crossings, skew: 1.66, steger: false}
 
 control:
   mode: look_ahead      # image_space: the chapter's law only (biased on curves: docs/weld.md)

@@ -141,13 +141,13 @@ TEST(Accuracy, RealisticOptics) {
   EXPECT_GE(v.detected, 0.9 * v.visible);
   EXPECT_LE(v.rms(), 4.0);
   run(JointType::fillet, Disturbance::realistic, kFrames);
-  // The crossings centre with the preset's skew (1.7), and Steger only where the column
-  // cut is not the cross-section (steep): the tail's bias goes (docs/vision.md).
+  // The crossings centre with the preset's skew (1.7) on every column, Steger off: a
+  // column cut through a skewed stripe is skewed in the same ratio, steep or not, and
+  // Steger's symmetric ridge point takes the tail (docs/vision.md).
   vision::StripeSettings crossings;
   crossings.centre = vision::StripeCentre::crossings;
   crossings.skew = 1.7;
-  crossings.steger_wide_px = 100;
-  crossings.steger_steep_slope = 1.0;
+  crossings.steger = false;
   const Stats c = run(JointType::v_groove, Disturbance::realistic, kFrames, vision::VisionMethod::automatic, crossings);
   EXPECT_GE(c.detected, 0.99 * c.visible);
   EXPECT_LE(c.rms(), 1.0);

@@ -136,9 +136,8 @@ std::string bin(double x, std::initializer_list<double> edges, const char* unit)
 
 // The extractor as a user runs it on independent stills with a calibrated sensor: the
 // stripe's skew measured (docs/calibration.md, step 3b) and, when skewed, the crossings
-// centre with Steger kept to steep columns (docs/vision.md).
+// centre without Steger (its symmetric ridge point takes a skewed profile's tail; docs/vision.md).
 vision::VisionSettings still_settings(vision::JointType joint, const sim::Scene& scene) {
-  constexpr double kSteepOnly = 1.0, kNeverWide = 100;
   vision::VisionSettings vc;
   vc.joint = joint;
   vc.roi.enabled = false;
@@ -146,8 +145,7 @@ vision::VisionSettings still_settings(vision::JointType joint, const sim::Scene&
   if (scene.optics.skew != 1.0) {
     vc.stripe.centre = vision::StripeCentre::crossings;
     vc.stripe.skew = scene.optics.skew;
-    vc.stripe.steger_wide_px = kNeverWide;
-    vc.stripe.steger_steep_slope = kSteepOnly;
+    vc.stripe.steger = false;
   }
   return vc;
 }
