@@ -120,8 +120,13 @@ bool SeamValidator::check(const LocatorInput& in, JointType joint, FrameResult& 
   std::sort(breaks, breaks + n);
   explanation_ = explainer_.explain(in.measured, breaks, n, window_px_);
   if (!explanation_.both_sides) return no_features(out, "the stripe does not continue on both sides of the joint");
-  if (explanation_.fraction < kMinExplained)
-    return no_features(out, "the stripe around the joint is not the family's straight pieces");
+  // Inside a groove's edges lie its own shape (a rounded root, beads), which its locator
+  // reads; only the plates beyond them must be straight. Elsewhere every piece is.
+  const bool groove =
+      edges && (joint == JointType::v_groove || joint == JointType::bevel || joint == JointType::multi_pass);
+  const bool explained = groove ? std::min(explanation_.first_fraction, explanation_.last_fraction) >= kMinExplained
+                                : explanation_.fraction >= kMinExplained;
+  if (!explained) return no_features(out, "the stripe around the joint is not the family's straight pieces");
   if (const char* why = stray_step(in.measured, breaks[0] - window_px_, breaks[n - 1] + window_px_, out))
     return no_features(out, why);
   if (dim_at_joint(breaks[0] - window_px_, breaks[n - 1] + window_px_, out))
