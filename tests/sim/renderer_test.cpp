@@ -299,3 +299,81 @@ TEST(Renderer, RejectsBadPosesAndImages) {
   const auto status = r.render(away, 0, {px.data(), r.width(), r.height(), r.width()}, gt);
   EXPECT_EQ(status, RenderStatus::no_seam_crossing);
 }
+
+namespace {
+// A split-Gaussian cut through a stripe: from the crossings of 30 % and 80 % of the peak on
+// each side of the maximum, the widths below and above the mode and the mode itself.
+struct SplitFit {
+  double mode = 0, s_lo = 0, s_hi = 0;
+};
+// g's maximum is looked for within 3 px of its middle (another leg may be in the cut).
+SplitFit split_fit(const std::vector<double>& g) {
+  const std::size_t mid = g.size() / 2;
+  const auto imax = std::size_t(std::max_element(g.begin() + long(mid) - 3, g.begin() + long(mid) + 4) - g.begin());
+  const double peak = g[imax];
+  auto crossing = [&](double level, int step) {
+    const double l = level * peak;
+    for (std::size_t i = imax;; i += std::size_t(step)) {
+      const std::size_t j = i + std::size_t(step);
+      if (j >= g.size()) return double(i);
+      if (g[j] < l) return double(i) + step * (g[i] - l) / (g[i] - g[j]);
+    }
+  };
+  const double k30 = std::sqrt(2 * std::log(1 / 0.3)), k80 = std::sqrt(2 * std::log(1 / 0.8));
+  SplitFit f;
+  f.s_lo = (crossing(0.8, -1) - crossing(0.3, -1)) / (k30 - k80);
+  f.s_hi = (crossing(0.3, 1) - crossing(0.8, 1)) / (k30 - k80);
+  f.mode = crossing(0.8, -1) + f.s_lo * k80;
+  return f;
+}
+}  // namespace
+
+// The skew is across the stripe whatever its direction in the image: on a narrow V-groove's
+// steep walls (drawn row by row) the row cut is a split Gaussian with the scene's skew, its
+// wide side on the side of the wall that a flat face's wide side (+v or -v) points to, and
+// its mode on the wall's exact image line (the feature pixels it joins: a straight wall is a
+// straight image line); skew 1 stays symmetric.
+TEST(Renderer, SteepStripeIsSkewedAcrossItself) {
+  for (const double skew : {1.0, 2.0}) {
+    SCOPED_TRACE(skew);
+    Renderer r = testkit::renderer(scene("{type: v_groove, included_angle_deg: 40, depth: 12}",
+                                         "optics: {fwhm_px: 8, skew: " + std::to_string(skew) + "}\n"));
+    const auto f = testkit::render(r, r.pose_at(0));
+    ASSERT_EQ(f.status, RenderStatus::ok);
+    auto at = [&](int u, int v) { return double(f.at(u, v)); };
+    // A flat face (the left plate's top, 20 px in from its edge): the column cut's wide side.
+    const Vec2 le = f.gt.features[std::size_t(Feature::left_edge)].pixel,
+               re = f.gt.features[std::size_t(Feature::right_edge)].pixel,
+               root = f.gt.features[std::size_t(Feature::root)].pixel;
+    const int uf = int(std::min(le.x(), re.x())) - 20, vf = int(std::lround(f.gt.centre_v[std::size_t(uf)]));
+    std::vector<double> col;
+    for (int v = vf - 20; v <= vf + 20; ++v) col.push_back(at(uf, v));
+    const SplitFit cf = split_fit(col);
+    EXPECT_NEAR(cf.s_hi / cf.s_lo, skew, 0.1);
+    const double far_v = skew > 1 ? (cf.s_hi > cf.s_lo ? 1 : -1) : 1;  // image v direction of the far side
+    int steep_rows = 0;
+    double mode_bias = 0;
+    for (const auto& [a, b] : {std::pair{le, root}, std::pair{root, re}}) {
+      const double du_dv = (b.x() - a.x()) / (b.y() - a.y());
+      if (std::abs(du_dv) >= 1) continue;  // drawn column by column
+      ASSERT_GT(std::abs(du_dv), 0.1) << "a steep wall, not a vertical one: its far side is clear";
+      // The side of the wall's image line that +far_v lies on, as +1 (+u) or -1 (-u).
+      const double far_u = (-du_dv * far_v > 0) ? 1 : -1;
+      const double v0 = std::min(a.y(), b.y()), v1 = std::max(a.y(), b.y());
+      for (int v = int(std::ceil(v0 + 0.2 * (v1 - v0))); v <= int(v1 - 0.2 * (v1 - v0)); ++v) {
+        const double u_true = a.x() + (v - a.y()) * du_dv;
+        const int uc = int(std::lround(u_true));
+        std::vector<double> row;
+        for (int u = uc - 20; u <= uc + 20; ++u) row.push_back(at(u, v));
+        const SplitFit rf = split_fit(row);
+        const double s_far = far_u > 0 ? rf.s_hi : rf.s_lo, s_near = far_u > 0 ? rf.s_lo : rf.s_hi;
+        EXPECT_NEAR(s_far / s_near, skew, 0.12) << "row " << v;
+        EXPECT_NEAR(uc - 20 + rf.mode, u_true, 0.3) << "row " << v;  // 8-bit grey levels
+        mode_bias += uc - 20 + rf.mode - u_true;
+        ++steep_rows;
+      }
+    }
+    ASSERT_GT(steep_rows, 40);
+    EXPECT_NEAR(mode_bias / steep_rows, 0, 0.05);
+  }
+}
