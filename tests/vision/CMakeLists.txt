@@ -17,8 +17,13 @@ seamtrack_test(vision_real_tests
   DEPS seamtrack_vision seamtrack_config OpenCV::core OpenCV::imgcodecs
   LABELS vision)
 target_compile_definitions(vision_real_tests PRIVATE SEAMTRACK_REAL_STRIPES_DIR="${SEAMTRACK_REAL_STRIPES_DIR}")
-# The extractor on random simulator scenes: the evaluation tool (the docs' tables).
+# The extractor on random simulator scenes: the evaluation tool (the docs' tables) and,
+# with a few scenes per joint, a test.
 add_library(seamtrack_vision_eval STATIC random_eval.cpp centre_line_score.cpp)
 target_link_libraries(seamtrack_vision_eval PUBLIC seamtrack_options seamtrack_vision seamtrack_sim OpenCV::core)
 add_executable(vision_random_eval random_eval_main.cpp)
 target_link_libraries(vision_random_eval PRIVATE seamtrack_vision_eval CLI11::CLI11)
+seamtrack_test(vision_random_tests
+  SOURCES random_eval_test.cpp
+  DEPS seamtrack_vision_eval
+  LABELS vision)

@@ -118,6 +118,30 @@ void negatives(const sim::Scene& scene, const Frame& f, const std::vector<vision
   }
 }
 
+// The frame through `joint: auto`: the family it names (none for a negative) against the truth.
+void classify(const sim::Scene& scene, const Frame& f, const std::string& truth, bool visible, const std::string& label,
+              bool verbose, EvalReport& report) {
+  vision::Pipeline p(still_settings(vision::JointType::automatic, scene), scene.sensor);
+  auto r = p.make_result();
+  p.process(f.image, r);
+  auto& c = report.classification[truth];
+  const std::string named = r.ok() ? std::string(vision::to_string(r.joint)) : std::string("none");
+  if (truth == "none") {
+    ++c.frames;
+    c.right += named == "none";
+    c.wrong += named != "none";
+  } else if (visible) {
+    ++c.frames;
+    c.right += named == truth;
+    c.wrong += r.ok() && named != truth;
+    c.refused += !r.ok();
+  } else {
+    return;
+  }
+  if (verbose && named != truth && (truth == "none" || r.ok()))
+    std::printf("  %s: auto named %s\n", label.c_str(), named.c_str());
+}
+
 std::string bin(double x, std::initializer_list<double> edges, const char* unit) {
   char b[48];
   double lo = 0;
@@ -203,6 +227,7 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
   const std::string label = std::string(sim::to_string(it.joint)) + " " + condition + " #" + std::to_string(it.index);
   if (is_negative(it.joint)) {
     negatives(rs.scene, f, families, "no joint", label, o.verbose, report);
+    if (o.classify) classify(rs.scene, f, "none", false, label, o.verbose, report);
     // The same scene with the laser off: arc, spatter and reflections only.
     sim::Scene dark = rs.scene;
     dark.optics.peak = 0;
@@ -221,6 +246,8 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
   Score one;
   score(f, r, one, report, o.verbose, label);
   report.by_joint[{std::string(sim::to_string(it.joint)), condition}].add(one);
+  if (o.classify)
+    classify(rs.scene, f, std::string(vision::to_string(*family)), seam_visible(f.truth), label, o.verbose, report);
   if (!it.disturbed) return;
   report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
   report.by_tilt[bin(std::abs(rs.draw.tilt_deg), {5, 10, 15.01}, "deg")].add(one);
@@ -243,6 +270,10 @@ void EvalReport::add(const EvalReport& o) {
   add_all(by_arc, o.by_arc);
   add_all(negatives, o.negatives);
   for (const auto& [k, n] : o.unsupported) unsupported[k] += n;
+  for (const auto& [k, c] : o.classification) {
+    auto& m = classification[k];
+    m.frames += c.frames, m.right += c.right, m.wrong += c.wrong, m.refused += c.refused;
+  }
   centre_line.add(o.centre_line);
   for (const auto& [k, c] : o.confidence) {
     confidence[k].first += c.first;
@@ -339,6 +370,19 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
     std::fprintf(out, "| %s | %s | %d | %d |\n", k.first.c_str(), k.second.c_str(), s.frames, s.false_ok);
   for (const auto& [k, n] : rep.unsupported)
     std::fprintf(out, "\n%d scenes of %s: no such family in the extractor\n", n, k.c_str());
+  if (!rep.classification.empty()) {
+    std::fprintf(out,
+                 "\n`joint: auto` (visible seams; negatives: every frame):\n\n"
+                 "| family | frames | named right | named wrong | refused |\n|---|---|---|---|---|\n");
+    Classification total;
+    for (const auto& [k, c] : rep.classification) {
+      std::fprintf(out, "| %s | %d | %.1f %% | %.1f %% | %.1f %% |\n", k.c_str(), c.frames, 100.0 * c.right / c.frames,
+                   100.0 * c.wrong / c.frames, 100.0 * c.refused / c.frames);
+      total.frames += c.frames, total.right += c.right, total.wrong += c.wrong, total.refused += c.refused;
+    }
+    std::fprintf(out, "| all | %d | %.1f %% | %.1f %% | %.1f %% |\n", total.frames, 100.0 * total.right / total.frames,
+                 100.0 * total.wrong / total.frames, 100.0 * total.refused / total.frames);
+  }
   std::fprintf(out,
                "\nSeam confidence against error (ok frames with a visible seam):\n\n"
                "| confidence | ok frames | within 1 px |\n|---|---|---|\n");

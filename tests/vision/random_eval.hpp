@@ -30,6 +30,7 @@ struct EvalOptions {
   bool verbose = false;      // one line per frame that misses
   bool centre_line = false;  // also score the centre line against the truth (CentreLineReport)
   int threads = 1;
+  bool classify = true;  // also run `joint: auto` on every scene
 };
 
 // Scores of one group of frames.
@@ -56,6 +57,11 @@ struct Score {
   double rms_mm() const;
 };
 
+// `joint: auto` on one family's frames (visible seams; a negative's every frame).
+struct Classification {
+  int frames = 0, right = 0, wrong = 0, refused = 0;  // wrong: ok as another family (negatives: ok at all)
+};
+
 struct EvalReport {
   std::uint64_t set_seed = 0;
   int per_family = 0;
@@ -67,6 +73,7 @@ struct EvalReport {
   std::map<std::pair<std::string, std::string>, Score> negatives;
   // Scenes of a family the extractor does not read.
   std::map<std::string, int> unsupported;
+  std::map<std::string, Classification> classification;  // by the truth's family ("none": negatives)
   // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
   std::map<int, std::pair<int, int>> confidence;
   CentreLineReport centre_line;  // with EvalOptions::centre_line

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   app.add_flag("--clean", clean_only, "clean scenes only");
   app.add_flag("--disturbed", disturbed_only, "disturbed scenes only");
   app.add_option("--threads", o.threads, "worker threads")->check(CLI::Range(1, 64));
+  bool no_auto = false;
+  app.add_flag("--no-auto", no_auto, "leave out the `joint: auto` classification");
   app.add_flag("--verbose", o.verbose, "one line per frame that misses");
   app.add_flag("--centre-line", o.centre_line,
                "also score the centre line against the truth, per joint and disturbance");
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
     }
     o.joints.push_back(*j);
   }
+  o.classify = !no_auto;
   o.clean = !disturbed_only;
   o.disturbed = !clean_only;
   test::print_markdown(test::evaluate(o), stdout);

@@ -1,0 +1,73 @@
+// The extractor on the first scenes of the evaluation set (random joints, parameters,
+// optics and welding light), scored by vision_random_eval's rules. The targets
+// where the extractor meets them; elsewhere the bounds docs/results/vision-accuracy.md
+// reports, so a regression fails.
+#include <gtest/gtest.h>
+
+#include "random_eval.hpp"
+
+using namespace seamtrack;
+
+namespace {
+
+constexpr int kScenesPerJoint = 12;
+
+const test::EvalReport& report() {
+  static const test::EvalReport r = [] {
+    test::EvalOptions o;
+    o.per_family = kScenesPerJoint;
+    return test::evaluate(o);
+  }();
+  return r;
+}
+
+const test::Score& scores(const char* joint, const char* condition) {
+  static const test::Score none;
+  const auto it = report().by_joint.find({joint, condition});
+  return it == report().by_joint.end() ? none : it->second;
+}
+
+}  // namespace
+
+// Flat plates, raised blocks, and the same with the laser off: never ok, whichever family is tried.
+TEST(RandomScenes, NoJointIsNeverOk) {
+  ASSERT_FALSE(report().negatives.empty());
+  for (const auto& [key, s] : report().negatives) {
+    EXPECT_GT(s.frames, 0) << key.first << ", " << key.second;
+    EXPECT_EQ(s.false_ok, 0) << key.second << " reported on a frame with " << key.first;
+  }
+  const auto none = report().classification.find("none");
+  ASSERT_NE(none, report().classification.end());
+  EXPECT_EQ(none->second.wrong, 0) << "joint: auto named a family on a frame without a joint";
+}
+
+// Every simulated family has an extractor that reads some of its frames.
+TEST(RandomScenes, EveryJointIsRead) {
+  test::print_markdown(report(), stdout);
+  EXPECT_TRUE(report().unsupported.empty()) << "a simulated family the extractor does not read";
+  for (const auto& [key, s] : report().by_joint) {
+    const std::string what = key.first + ", " + key.second;
+    ASSERT_GT(s.visible, 0) << what;
+    if (key.second == "clean") {
+      EXPECT_GT(s.detected, 0) << what;
+    }
+  }
+}
+
+// The corner joints and multi-pass on clean scenes: every ok within 1 px.
+TEST(RandomScenes, CornerJointsAndMultiPassCleanWithinOnePixel) {
+  for (const char* joint : {"fillet", "outside_corner", "multi_pass"}) {
+    const auto& s = scores(joint, "clean");
+    ASSERT_GT(s.detected, 0) << joint;
+    EXPECT_GE(s.ok_within_1px(), 0.995) << joint;
+    EXPECT_LE(s.rms_px(), 0.5) << joint;
+  }
+}
+
+// Wrong points reported ok, over every family and condition (regression bound).
+TEST(RandomScenes, FewFalseOk) {
+  int false_ok = 0, detected = 0;
+  for (const auto& [key, s] : report().by_joint) false_ok += s.false_ok, detected += s.detected;
+  EXPECT_GT(detected, 0);
+  EXPECT_LE(false_ok, 3);
+}
