@@ -246,7 +246,8 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
   Score one;
   score(f, r, one, report, o.verbose, label);
   report.by_joint[{std::string(sim::to_string(it.joint)), condition}].add(one);
-  if (o.classify)
+  // Multi-pass is configured, not classified (a pass sequence is a process choice: docs/vision.md).
+  if (o.classify && *family != vision::JointType::multi_pass)
     classify(rs.scene, f, std::string(vision::to_string(*family)), seam_visible(f.truth), label, o.verbose, report);
   if (!it.disturbed) return;
   report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
