@@ -118,15 +118,15 @@ bool Preprocessor::find_target_area(const common::ImageView& f, const TemporalMi
 // glints and an arc's rim give short or scattered chains). The rows are those of the
 // long chains, plus m_w, and at least h_w + m_w either side of their mean row.
 void Preprocessor::seam_rows(int lines, int y0, int y1) noexcept {
-  constexpr int kSkip = 3;       // grid lines a chain may miss
-  constexpr int kMaxSlope = 4;   // rows per column: steeper than any joint face seen
-  constexpr int kMinChain = 3;   // grid lines
-  constexpr int kLongShare = 4;  // a chain of at least 1/kLongShare of the longest is long
+  constexpr int kSkip = 3;           // grid lines a chain may miss
+  constexpr int kMaxChainSlope = 4;  // rows per column: steeper than any joint face seen
+  constexpr int kMinChain = 3;       // grid lines
+  constexpr int kLongShare = 4;      // a chain of at least 1/kLongShare of the longest is long
   const int step = cfg_.grid_step;
   const std::int32_t* excess = column_peak_excess_.data();
   const std::int32_t* row = column_peak_row_.data();
   const auto on = [&](int k) { return excess[k] > cfg_.t1; };
-  const auto links = [&](int a, int b) { return std::abs(row[b] - row[a]) <= kMaxSlope * step * (b - a) + step; };
+  const auto links = [&](int a, int b) { return std::abs(row[b] - row[a]) <= kMaxChainSlope * step * (b - a) + step; };
   // Two passes: the longest chain, then the rows of the long ones.
   int longest = 0, lo = y1 + 1, hi = y0 - 1;
   std::int64_t row_sum = 0, points = 0;
