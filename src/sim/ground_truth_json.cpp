@@ -71,7 +71,7 @@ nlohmann::json to_json(const GroundTruth& gt, RenderStatus status, bool with_cen
 }
 
 nlohmann::json to_json(const JointSpec& j) {
-  constexpr double kDeg = 180.0 / M_PI;
+  constexpr double kDegPerRad = 180.0 / M_PI;
   nlohmann::json o;
   o["type"] = std::string(to_string(j.type));
   const auto t = j.type;
@@ -79,7 +79,7 @@ nlohmann::json to_json(const JointSpec& j) {
       t == JointType::v_groove || t == JointType::u_groove || t == JointType::bevel || t == JointType::multi_pass;
   if (t == JointType::v_groove || t == JointType::multi_pass || t == JointType::fillet ||
       t == JointType::outside_corner)
-    o["included_angle_deg"] = round6(j.included_angle * kDeg);
+    o["included_angle_deg"] = round6(j.included_angle * kDegPerRad);
   if (groove) {
     o["depth"] = round6(j.depth);
     o["root_face"] = round6(j.root_face);
@@ -89,12 +89,12 @@ nlohmann::json to_json(const JointSpec& j) {
   if (t == JointType::butt || t == JointType::lap || t == JointType::fillet) o["thickness"] = round6(j.thickness);
   switch (t) {
     case JointType::bevel:
-      o["bevel_angle_deg"] = round6(j.bevel_angle * kDeg);
+      o["bevel_angle_deg"] = round6(j.bevel_angle * kDegPerRad);
       o["square_side"] = std::string(to_string(j.square_side));
       break;
     case JointType::u_groove:
       o["root_radius"] = round6(j.root_radius);
-      o["wall_angle_deg"] = round6(j.wall_angle * kDeg);
+      o["wall_angle_deg"] = round6(j.wall_angle * kDegPerRad);
       break;
     case JointType::butt:
       o["gap"] = round6(j.gap);
@@ -103,14 +103,14 @@ nlohmann::json to_json(const JointSpec& j) {
       break;
     case JointType::fillet:
       o["web_side"] = std::string(to_string(j.web_side));
-      o["rotation_deg"] = round6(j.rotation * kDeg);
+      o["rotation_deg"] = round6(j.rotation * kDegPerRad);
       break;
-    case JointType::outside_corner: o["rotation_deg"] = round6(j.rotation * kDeg); break;
+    case JointType::outside_corner: o["rotation_deg"] = round6(j.rotation * kDegPerRad); break;
     case JointType::lap: {
       o["upper_side"] = std::string(to_string(j.upper_side));
       nlohmann::json e = {{"type", std::string(to_string(j.edge))}};
       if (j.edge == LapEdge::rounded) e["radius"] = round6(j.edge_radius);
-      if (j.edge == LapEdge::sheared) e["angle_deg"] = round6(j.edge_angle * kDeg);
+      if (j.edge == LapEdge::sheared) e["angle_deg"] = round6(j.edge_angle * kDegPerRad);
       o["edge"] = e;
       break;
     }
@@ -128,14 +128,14 @@ nlohmann::json to_json(const JointSpec& j) {
 }
 
 nlohmann::json to_json(const Scene& s) {
-  constexpr double kDeg = 180.0 / M_PI;
+  constexpr double kDegPerRad = 180.0 / M_PI;
   nlohmann::json o;
   o["name"] = s.name;
   o["seed"] = s.seed;
   o["joint"] = to_json(s.joint);
   o["motion"] = {{"start", round6(s.motion.start)},
                  {"offset", arr(s.motion.offset)},
-                 {"offset_rpy_deg", arr(s.motion.offset_rpy * kDeg)}};
+                 {"offset_rpy_deg", arr(s.motion.offset_rpy * kDegPerRad)}};
   const auto& p = s.optics;
   o["optics"] = {{"fwhm_px", round6(p.fwhm_px)},
                  {"skew", round6(p.skew)},
