@@ -1,5 +1,5 @@
 // Simulator sequences for the vision tests and benchmark: one scene per joint
-// type and disturbance level, rendered with ground truth (issue 3's renderer).
+// type and disturbance level, rendered with ground truth.
 #pragma once
 
 #include <string>
