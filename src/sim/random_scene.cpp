@@ -39,7 +39,11 @@ JointType draw_type(Draw& d, const RandomSceneOptions& o) {
 }
 
 // High-low: present in a share of the scenes, either sign.
-double high_low(Draw& d, double p, double max) { return d.chance(p) ? d.sign() * d.uniform(0.2, max) : 0.0; }
+double high_low(Draw& d, double p, double max) {
+  if (!d.chance(p)) return 0.0;
+  const double sign = d.sign();  // one draw per statement: operand order is unspecified
+  return sign * d.uniform(0.2, max);
+}
 
 void draw_joint(Draw& d, JointSpec& j) {
   switch (j.type) {
@@ -126,7 +130,8 @@ void draw_optics(Draw& d, OpticsSpec& o, RandomDraw& r) {
   o.blur_px = d.uniform(0, 0.5);
   if (d.chance(0.25)) {
     o.ghost_ratio = d.uniform(0.02, 0.1);
-    o.ghost_offset_px = d.sign() * d.uniform(12, 20);
+    const double sign = d.sign();
+    o.ghost_offset_px = sign * d.uniform(12, 20);
   }
 }
 
@@ -135,7 +140,8 @@ void draw_disturbances(Draw& d, double s0, Disturbances& w, RandomDraw& r) {
     auto& a = w.arc;
     a.enabled = true;
     if ((r.arc_beside = d.chance(0.4))) {
-      a.lateral = d.sign() * d.uniform(4, 20);
+      const double sign = d.sign();
+      a.lateral = sign * d.uniform(4, 20);
       a.behind = d.uniform(0, 20);
     } else {
       a.behind = d.uniform(2, 30);

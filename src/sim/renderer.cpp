@@ -392,8 +392,15 @@ void Renderer::draw_disturbances(std::uint64_t seed, GroundTruth& gt) noexcept {
     for (int i = 0; i < n; ++i) {
       const double ang = 2 * M_PI * rng.uniform();
       const Vec2 dir(std::cos(ang), std::sin(ang));
-      const Vec2 start =
-          arc_seen ? Vec2(arc_px + dir * spread * rng.uniform()) : Vec2(w_ * rng.uniform(), h_ * rng.uniform());
+      // One draw per statement: argument order is unspecified, and the frames must not
+      // depend on the compiler (v first, as GCC evaluates the arguments).
+      Vec2 start;
+      if (arc_seen) {
+        start = arc_px + dir * spread * rng.uniform();
+      } else {
+        const double v = h_ * rng.uniform();
+        start = Vec2(w_ * rng.uniform(), v);
+      }
       const double len = d.spatter.length_px * (0.3 + 1.4 * rng.uniform());
       const double peak = d.spatter.intensity * (0.5 + rng.uniform());
       const double bend = 0.02 * (2 * rng.uniform() - 1);

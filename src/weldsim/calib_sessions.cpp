@@ -106,10 +106,13 @@ Session simulate_laser_session(const LaserSessionOptions& o) {
   std::vector<Mat3> accepted;
   for (int attempt = 0; attempt < 600 && int(accepted.size()) < o.stripe_views; ++attempt) {
     const double t = o.max_tilt_deg * kDeg;
-    const Mat3 r = attempt == 0
-                       ? w_T_c0.linear()
-                       : Mat3(w_T_c0.linear() * small_rotation((2 * rng.uniform() - 1) * t, (2 * rng.uniform() - 1) * t,
-                                                               (2 * rng.uniform() - 1) * 25 * kDeg));
+    Mat3 r = w_T_c0.linear();
+    if (attempt > 0) {
+      // One draw per statement (argument order is unspecified): z, y, x as GCC evaluates them.
+      const double rz = (2 * rng.uniform() - 1) * 25 * kDeg, ry = (2 * rng.uniform() - 1) * t,
+                   rx = (2 * rng.uniform() - 1) * t;
+      r = w_T_c0.linear() * small_rotation(rx, ry, rz);
+    }
     bool distinct = true;
     for (const auto& a : accepted) distinct = distinct && angle_between(a, r) > 2 * kDeg;
     if (!distinct) continue;
@@ -201,11 +204,12 @@ Session simulate_board_session(const BoardSessionOptions& o) {
   for (int attempt = 0; attempt < 2000 && int(s.views.size()) < o.views; ++attempt) {
     const double t = o.max_tilt_deg * kDeg;
     // Tilt about the board centre, then place it anywhere the corners stay inside.
-    const Mat3 r =
-        small_rotation((2 * rng.uniform() - 1) * t, (2 * rng.uniform() - 1) * t, (2 * rng.uniform() - 1) * 0.5);
+    // One draw per statement (argument order is unspecified): last argument first, as GCC.
+    const double rz = (2 * rng.uniform() - 1) * 0.5, ry = (2 * rng.uniform() - 1) * t, rx = (2 * rng.uniform() - 1) * t;
+    const Mat3 r = small_rotation(rx, ry, rz);
     const double zz = z * (0.85 + 0.3 * rng.uniform());
-    const Vec3 off((2 * rng.uniform() - 1) * 0.25 * zz * o.truth.width / o.truth.intrinsics.kx,
-                   (2 * rng.uniform() - 1) * 0.25 * zz * o.truth.height / o.truth.intrinsics.ky, zz);
+    const double oy = (2 * rng.uniform() - 1) * 0.25 * zz * o.truth.height / o.truth.intrinsics.ky;
+    const Vec3 off((2 * rng.uniform() - 1) * 0.25 * zz * o.truth.width / o.truth.intrinsics.kx, oy, zz);
     const Pose c_T_b = geometry::make_pose(r, off - r * centre);
     bool inside = true;
     for (const auto& p : corners) {
