@@ -39,7 +39,9 @@ vision:
   #   seam-extract --config config/sim-welding.yaml --measure-profile F/frame_*.png
   # -> skew 1.658, spread 0.662 over 37980 columns of 100 frames.
   # Steger off: its symmetric ridge point takes a skewed stripe's tail, steep or not.
-  stripe: {centre: crossings, skew: 1.66, steger: false}
+  # Crossings at 0.7 of the peak: on the saturated, speckled stripe the lower flanks
+  # carry the ghost and the defocused tail (docs/weld.md: 0.065 mm RMS against 0.095 at 0.5).
+  stripe: {centre: crossings, skew: 1.66, steger: false, crossing_level: 0.7}
 
 control:
   mode: look_ahead      # image_space: the chapter's law only (biased on curves: docs/weld.md)
