@@ -1,4 +1,4 @@
-// Item 5: no allocation per frame after warm-up, over 1000 simulator frames, and
+// No allocation per frame after warm-up, over 1000 simulator frames, and
 // deterministic results.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "../support/alloc_counter.hpp"
+#include "seamtrack/sim/random_scene.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 #include "sim_frames.hpp"
@@ -53,5 +54,42 @@ TEST(PipelineSim, NoAllocationOver1000FramesAndDeterministic) {
     EXPECT_EQ(ra.status, rb.status);
     EXPECT_EQ(ra.seam.uv, rb.seam.uv);
     EXPECT_EQ(ra.feature_count, rb.feature_count);
+  }
+}
+
+// Every family's locator and `joint: auto` (the classifier runs them all) on random
+// tuning-set stills, reset between them: no allocation.
+TEST(PipelineSim, NoAllocationInAnyFamilyOrAuto) {
+  constexpr int kScenes = 24;
+  constexpr std::uint64_t kTuningSeed = 1, kFirstIndex = 700000;
+  std::vector<cv::Mat> frames;
+  geometry::SensorSettings sensor;
+  for (int k = 0; k < kScenes; ++k) {
+    const sim::Scene scene = sim::random_scene(kTuningSeed, kFirstIndex + static_cast<std::uint64_t>(k));
+    sensor = scene.sensor;
+    sim::Renderer renderer(scene);
+    sim::GroundTruth gt = renderer.make_ground_truth();
+    frames.emplace_back(renderer.height(), renderer.width(), CV_8UC1);
+    cv::Mat& f = frames.back();
+    renderer.render_frame(0, {f.data, f.cols, f.rows, static_cast<std::ptrdiff_t>(f.step)}, gt);
+  }
+  for (const auto joint : {vision::JointType::v_groove, vision::JointType::bevel, vision::JointType::butt,
+                           vision::JointType::lap, vision::JointType::fillet, vision::JointType::outside_corner,
+                           vision::JointType::multi_pass, vision::JointType::automatic}) {
+    vision::VisionSettings vc;
+    vc.joint = joint;
+    vision::Pipeline p(vc, sensor);
+    vision::FrameResult r = p.make_result();
+    p.process(frames[0], r);  // warm-up
+    std::size_t allocations = 0;
+    {
+      test::AllocationScope scope;
+      for (const auto& f : frames) {
+        p.reset();
+        p.process(f, r);
+      }
+      allocations = scope.count();
+    }
+    EXPECT_EQ(allocations, 0u) << vision::to_string(joint);
   }
 }
