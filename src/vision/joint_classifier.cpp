@@ -43,10 +43,9 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
     out.status = Status::ok;
     out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
     if (!locators_[i]->locate(in, out) || !validator_.check(in, kFamilies[i], out)) continue;
-    double breaks[kMaxFeatures];
-    for (std::size_t f = 0; f < out.feature_count; ++f) breaks[f] = out.features[f].uv.x();
-    std::sort(breaks, breaks + out.feature_count);
-    const Explanation ex = explainer_.explain(in.measured, breaks, static_cast<int>(out.feature_count), window_px_);
+    double breaks[kMaxFeatures + 1];
+    const int n = feature_breaks(out, breaks);
+    const Explanation ex = explainer_.explain(in.measured, breaks, n, window_px_);
     r.score = ex.fraction - kPiecePenalty * std::max(0, ex.pieces - 2);
     save(out, r);
     if (best < 0 || r.score > readings_[static_cast<std::size_t>(best)].score) best = static_cast<int>(i);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "seamtrack/vision/line_fit.hpp"
 
@@ -58,6 +59,16 @@ Explanation ProfileExplainer::explain(const Polyline& measured, const double* br
   ex.both_sides = first && last;
   ex.fraction = ex.points > 0 ? static_cast<double>(explained) / ex.points : 0.0;
   return ex;
+}
+
+int feature_breaks(const FrameResult& r, double* out) noexcept {
+  int n = 0;
+  for (std::size_t i = 0; i < r.feature_count; ++i) out[n++] = r.features[i].uv.x();
+  if (n == 0) out[n++] = r.seam.uv.x();
+  // Insertion sort: at most kMaxFeatures values.
+  for (int i = 1; i < n; ++i)
+    for (int k = i; k > 0 && out[k - 1] > out[k]; --k) std::swap(out[k - 1], out[k]);
+  return n;
 }
 
 }  // namespace seamtrack::vision

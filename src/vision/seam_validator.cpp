@@ -95,8 +95,6 @@ bool SeamValidator::check(const LocatorInput& in, JointType joint, FrameResult& 
   explanation_ = {};
   out.seam.confidence = seam_confidence(out);
   if (out.seam.confidence < min_confidence_) return no_features(out, "seam confidence below vision.min_confidence");
-  double breaks[kMaxFeatures + 1];
-  int n = 0;
   const Feature* le = out.find(FeatureName::left_edge);
   const Feature* re = out.find(FeatureName::right_edge);
   const bool edges = le && re && on_stripe(in.measured, le->uv) && on_stripe(in.measured, re->uv);
@@ -112,12 +110,11 @@ bool SeamValidator::check(const LocatorInput& in, JointType joint, FrameResult& 
   for (std::size_t i = 0; i < out.feature_count; ++i) {
     if (!hidden(out.features[i]) && !reached(out.features[i].uv))
       return no_features(out, "a feature lies off the measured stripe (glare or a reflection, not the surface)");
-    breaks[n++] = out.features[i].uv.x();
   }
   if (joint != JointType::lap && !reached(out.seam.uv))
     return no_features(out, "the seam point lies off the measured stripe");
-  if (n == 0) breaks[n++] = out.seam.uv.x();
-  std::sort(breaks, breaks + n);
+  double breaks[kMaxFeatures + 1];
+  const int n = feature_breaks(out, breaks);
   explanation_ = explainer_.explain(in.measured, breaks, n, window_px_);
   if (!explanation_.both_sides) return no_features(out, "the stripe does not continue on both sides of the joint");
   // Inside a groove's edges lie its own shape (a rounded root, beads), which its locator

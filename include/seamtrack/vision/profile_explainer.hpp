@@ -9,6 +9,7 @@
 
 #include "seamtrack/vision/centre_line.hpp"
 #include "seamtrack/vision/line_fit.hpp"
+#include "seamtrack/vision/result.hpp"
 #include "seamtrack/vision/settings.hpp"
 
 namespace seamtrack::vision {
@@ -23,6 +24,10 @@ struct Explanation {
   Line2 first{}, last{};                         // their lines (valid when both_sides)
   double first_fraction = 0, last_fraction = 0;  // the share each explains
 };
+
+// The features' u, ascending (the seam point's when there is no feature): the breaks for
+// explain(). `out` holds kMaxFeatures + 1; returns the count.
+int feature_breaks(const FrameResult& result, double* out) noexcept;
 
 class ProfileExplainer {
 public:
