@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include <cstdio>
 #include "seamtrack/vision/corner_fit.hpp"
 
 namespace seamtrack::vision {
