@@ -33,8 +33,6 @@ inline bool seam_lit(const sim::GroundTruth& gt) {
 
 // The frame has a seam the extractor should find: defined, in the image, every point it is
 // built from seen (no dropout, no arc glare there: `joint_visible`) and the stripe lit over the joint.
-inline bool seam_visible(const sim::GroundTruth& gt) {
-  return seam_lit(gt) && gt.joint_visible;
-}
+inline bool seam_visible(const sim::GroundTruth& gt) { return seam_lit(gt) && gt.joint_visible; }
 
 }  // namespace seamtrack::test
