@@ -73,6 +73,9 @@ Section<Ctl> make_control_section() {
       field("capture_mm", at<&Ctl::servo, &Servo::capture_mm>(), positive(), "5", Apply::live),
       field("path_gate_mm", at<&Ctl::servo, &Servo::path_gate_mm>(), positive(), "1.0", Apply::live),
       field("path_reacquire_mm", at<&Ctl::servo, &Servo::path_reacquire_mm>(), positive(), "15", Apply::live),
+      field(
+          "path_smoothing_mm", at<&Ctl::servo, &Servo::path_smoothing_mm>(),
+          [](const Node& n, double& v) { v = non_negative(n); }, "3", Apply::live),
       field("limits.max_step_mm", at<&Ctl::limits, &Limits::max_step_mm>(), positive(), "2.0", Apply::live),
       field("limits.max_step_deg", at<&Ctl::limits, &Limits::max_step_deg>(), positive(), "0.5", Apply::live),
       step_correction,

@@ -1,5 +1,6 @@
 #include "seamtrack/control/hybrid_servo.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -90,11 +91,51 @@ Vec3 HybridServo::pid(const Vec3& e) noexcept {
   return u.norm() > max ? Vec3(u * (max / u.norm())) : u;
 }
 
+const Vec3& HybridServo::path_point(int i) const noexcept {
+  return path_[std::size_t((path_head_ - path_count_ + i + 2 * kMaxPathPoints) % kMaxPathPoints)];
+}
+
+bool HybridServo::fit_path_at(int segment, double t, LocalPath& fit) const noexcept {
+  const double h = settings_.path_smoothing_mm;
+  if (h <= 0) return false;
+  // Least squares in s / h (well conditioned), one 3×3 system for the three coordinates.
+  geometry::Mat3 a = geometry::Mat3::Zero(), b = geometry::Mat3::Zero();
+  int n = 0;
+  double lo = 0, hi = 0;
+  const auto add = [&](int i, double s) {
+    const Vec3 q(1, s / h, (s / h) * (s / h));
+    a += q * q.transpose();
+    b += q * path_point(i).transpose();
+    lo = std::min(lo, s), hi = std::max(hi, s);
+    ++n;
+  };
+  const double seg_len = (path_point(segment + 1) - path_point(segment)).norm();
+  double s = -t * seg_len;
+  for (int i = segment; i >= 0 && s >= -h; --i) {
+    add(i, s);
+    if (i > 0) s -= (path_point(i) - path_point(i - 1)).norm();
+  }
+  s = (1 - t) * seg_len;
+  for (int i = segment + 1; i < path_count_ && s <= h; ++i) {
+    add(i, s);
+    if (i + 1 < path_count_) s += (path_point(i + 1) - path_point(i)).norm();
+  }
+  // Points on both sides, over most of the window: else the fit extrapolates.
+  if (n < 5 || lo > -0.5 * h || hi < 0.5 * h) return false;
+  const Eigen::LDLT<geometry::Mat3> ldlt(a);
+  if (ldlt.info() != Eigen::Success) return false;
+  const geometry::Mat3 c = ldlt.solve(b);
+  if (!c.allFinite()) return false;
+  fit.c0 = c.row(0).transpose();
+  fit.c1 = c.row(1).transpose() / h;
+  fit.c2 = c.row(2).transpose() / (h * h);
+  return fit.c1.norm() > 0.5;  // s is arc length: |p'| is about 1
+}
+
 bool HybridServo::look_ahead(const geometry::Pose& w_T_e, double step_len, Vec3& error_e, Vec3& along_e) noexcept {
   if (path_count_ < 2) return false;
   const Vec3 torch = w_T_e * settings_.torch_tcp;
-  const int oldest = (path_head_ - path_count_ + kMaxPathPoints) % kMaxPathPoints;
-  const auto at = [&](int i) -> const Vec3& { return path_[std::size_t((oldest + i) % kMaxPathPoints)]; };
+  const auto at = [&](int i) -> const Vec3& { return path_point(i); };
   double best = INFINITY, best_t = 0;
   int best_i = -1;
   bool before_start = false;
@@ -115,14 +156,18 @@ bool HybridServo::look_ahead(const geometry::Pose& w_T_e, double step_len, Vec3&
   if (before_start || best_i < 0 || best > settings_.capture_mm * settings_.capture_mm) return false;
   const Vec3& a = at(best_i);
   const Vec3& b = at(best_i + 1);
-  const Vec3 tangent = (b - a).normalized();
-  const Vec3 foot = a + best_t * (b - a);
+  Vec3 tangent = (b - a).normalized();
+  Vec3 foot = a + best_t * (b - a);
+  // Along: the chord to the path one step further on, so the path's curvature is
+  // fed forward (a tangent step would leave the torch outside a curve).
+  Vec3 target = foot + step_len * tangent;
+  LocalPath fit{};
+  const bool smoothed = step_len <= settings_.path_smoothing_mm && fit_path_at(best_i, best_t, fit);
+  if (smoothed) foot = fit.c0, tangent = fit.c1.normalized(), target = fit.at(step_len);
   Vec3 err = foot - torch;
   err -= err.dot(tangent) * tangent;  // across the seam only
-  // Along: the chord to the measured point one step further on, so the path's
-  // curvature is fed forward (a tangent step would leave the torch outside a curve).
-  Vec3 from = foot, target = foot + step_len * tangent;
-  double left = step_len;
+  Vec3 from = foot;
+  double left = smoothed ? 0.0 : step_len;
   for (int i = best_i + 1; i < path_count_ && left > 0; ++i) {
     const double seg = (at(i) - from).norm();
     if (seg >= left) {
@@ -143,9 +188,7 @@ bool HybridServo::look_ahead(const geometry::Pose& w_T_e, double step_len, Vec3&
 }
 
 bool HybridServo::accept_path_point(const Vec3& pw) noexcept {
-  const auto at = [&](int back) -> const Vec3& {
-    return path_[std::size_t((path_head_ - 1 - back + 2 * kMaxPathPoints) % kMaxPathPoints)];
-  };
+  const auto at = [&](int back) -> const Vec3& { return path_point(path_count_ - 1 - back); };
   const Vec3& newest = at(0);
   int back = 1;
   while (back + 1 < path_count_ && (newest - at(back)).norm() < 5.0) ++back;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <random>
 
 #include "seamtrack/control/hybrid_servo.hpp"
 #include "seamtrack/control/safety.hpp"
@@ -188,6 +189,60 @@ TEST(HybridServo, LookAheadKeepsTheTorchOnACurvedSeam) {
   // tool the torch, fixed 25 mm behind in the tool frame, drifts off the curve.
   EXPECT_GT(torch_error[0], 1.0);
   EXPECT_LT(torch_error[1], 0.3);  // look-ahead: on the seam
+}
+
+// Each measured point carries its frame's noise; the torch is steered onto the
+// path fitted through the points around it, not onto the nearest two, so it
+// copies less of that noise, and the quadratic adds no bias on a tight curve.
+TEST(HybridServo, LookAheadSmoothsTheMeasuredPath) {
+  double rms[2] = {0, 0};
+  for (int m = 0; m < 2; ++m) {
+    Cell cell;
+    const Vec3 k = cell.k, lateral = Vec3::UnitZ().cross(cell.k);
+    const double radius = 50, turn = M_PI / 6;  // 30°: the stripe, not turned, still crosses the seam
+    cell.seam = [=](double s) {
+      if (s < 20) return Vec3(s * k);
+      const double phi = std::min(s - 20, turn * radius) / radius;
+      const Vec3 end = 20 * k + radius * std::sin(phi) * k + radius * (1 - std::cos(phi)) * lateral;
+      const double beyond = std::max(0.0, s - 20 - turn * radius);
+      return Vec3(end + beyond * (std::cos(phi) * k + std::sin(phi) * lateral));
+    };
+    const auto taught = cell.observe();
+    ASSERT_TRUE(taught);
+    ServoSettings st = settings_for(cell, ServoMode::look_ahead, 10.0);
+    st.path_smoothing_mm = m == 0 ? 0.0 : 3.0;
+    st.torch_tcp = cell.w_T_e.inverse() * Vec3(cell.w_T_e * taught->point_ee - 25 * k);
+    HybridServo servo(cell.sensor, st);
+    servo.teach(taught->pixel);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.5);  // px, each axis
+    Pose executed = Pose::Identity();
+    double sum2 = 0;
+    int n = 0;
+    for (int i = 0; i < 250; ++i) {  // 100 mm at 10 mm/s: the torch through the curve
+      Feature f = cell.observe().value_or(Feature{});
+      if (f.valid) {
+        f.pixel += Vec2(noise(rng), noise(rng));
+        const geometry::RayHit hit = cell.sensor.pixel_to_end_effector(f.pixel);
+        f.valid = bool(hit);
+        if (hit) f.point_ee = hit.point;
+      }
+      const StepResult r = servo.step(f, executed, cell.w_T_e);
+      executed = r.move.as_pose();
+      cell.w_T_e = cell.w_T_e * executed;
+      if (i > 60) {  // on the path (the torch reaches the first measured point at 25 mm)
+        const Vec3 torch = cell.w_T_e * st.torch_tcp;
+        const double lat = cell.distance_to_seam(torch);
+        sum2 += lat * lat + torch.z() * torch.z();
+        ++n;
+      }
+    }
+    rms[m] = std::sqrt(sum2 / n);
+  }
+  RecordProperty("torch_rms_raw_path_mm", std::to_string(rms[0]));
+  RecordProperty("torch_rms_smoothed_path_mm", std::to_string(rms[1]));
+  EXPECT_LT(rms[1], 0.7 * rms[0]);
+  EXPECT_LT(rms[1], 0.1);
 }
 
 // Kp = 2.5 (it satisfies the continuous-time (49), but the sampled loop has

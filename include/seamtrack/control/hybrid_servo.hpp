@@ -56,6 +56,11 @@ struct ServoSettings {
   // path_reacquire_mm along the seam, the path restarts from them.
   double path_gate_mm = 1.0;
   double path_reacquire_mm = 15.0;
+  // Look-ahead: the torch is steered onto a local quadratic fit of the measured
+  // points within this distance along the path on either side of it, not onto the
+  // two nearest points: each point carries a frame's noise, the seam is smooth.
+  // 0: the nearest segment as measured.
+  double path_smoothing_mm = 3.0;
   // Largest cross-seam correction per step the servo asks for; while its output is
   // at this limit the integrator stands still (anti-windup against the limit).
   // The control section sets it from limits.max_step_correction_mm.
@@ -136,6 +141,14 @@ private:
   bool rejecting_ = false;
   geometry::Vec3 first_rejected_ = geometry::Vec3::Zero();
   bool accept_path_point(const geometry::Vec3& pw) noexcept;
+  // The path near point t of segment i as p(s) = c0 + c1 s + c2 s² in arc length s
+  // from there; false where the points do not surround it (the path's ends).
+  struct LocalPath {
+    geometry::Vec3 c0, c1, c2;
+    geometry::Vec3 at(double s) const noexcept { return c0 + s * (c1 + s * c2); }
+  };
+  bool fit_path_at(int segment, double t, LocalPath& fit) const noexcept;
+  const geometry::Vec3& path_point(int i) const noexcept;  // i-th oldest
 
   geometry::Vec3 integral_ = geometry::Vec3::Zero();
   geometry::Vec3 last_error_ = geometry::Vec3::Zero();
