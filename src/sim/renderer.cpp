@@ -331,6 +331,7 @@ void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) no
   auto meets = [](const Sample& a, const Sample& b) { return a.ok && b.ok && (a.pixel - b.pixel).squaredNorm() < 1.0; };
   // Brighter than the face it turns onto by more than this: the step is blurred.
   constexpr double kStep = 0.9;
+  const double kSameDirection = std::cos(10 * M_PI / 180);  // faces within 10 deg in the image go on
   auto step = [&](const Sample& a, const Sample& b) { return meets(a, b) && b.intensity < kStep * a.intensity; };
   for (std::size_t i = 0; i < s.size();) {
     if (!s[i].ok) {
@@ -339,11 +340,25 @@ void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) no
     }
     std::size_t j = i;
     while (j + 1 < s.size() && joined(s[j], s[j + 1], profile_) && !step(s[j], s[j + 1]) && !step(s[j + 1], s[j])) ++j;
-    auto level = [&](const Sample& end, bool has_next, std::size_t next) {
-      if (!has_next || !meets(end, s[next])) return 0.0;
-      return std::min(1.0, double(s[next].intensity) / std::max(1e-6, double(end.intensity)));
+    // The image direction leaving sample k towards k + step (the first sample apart from it).
+    auto heading = [&](std::size_t k, int dir) {
+      for (std::size_t m = k + std::size_t(dir); m < s.size() && s[m].ok; m += std::size_t(dir)) {
+        const Vec2 d = s[m].pixel - s[k].pixel;
+        if (d.squaredNorm() > 0.25) return Vec2(d.normalized());
+      }
+      return Vec2(Vec2::Zero());
     };
-    double lv[2] = {level(s[i], i > 0, i - 1), level(s[j], j + 1 < s.size(), j + 1)};
+    // The end fades to the next face's level only where that face goes on in the
+    // run's direction; where it turns (a groove's edge or root), the run's light ends
+    // like a blurred half-line and the next face draws its own: a tail at the next
+    // face's level along this run's direction would be a stripe where there is none.
+    auto level = [&](std::size_t end, bool has_next, std::size_t next, int out) {
+      if (!has_next || !meets(s[end], s[next])) return 0.0;
+      const Vec2 back = heading(end, -out), on = heading(next, out);
+      if (back.squaredNorm() > 0 && on.squaredNorm() > 0 && -back.dot(on) < kSameDirection) return 0.0;
+      return std::min(1.0, double(s[next].intensity) / std::max(1e-6, double(s[end].intensity)));
+    };
+    double lv[2] = {level(i, i > 0, i - 1, -1), level(j, j + 1 < s.size(), j + 1, 1)};
     for (double& l : lv) l = l >= kStep ? 1.0 : l;
     draw_run(s.subspan(i, j - i + 1), scale, dv, lv);
     i = j + 1;
