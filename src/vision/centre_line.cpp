@@ -16,6 +16,13 @@ constexpr int kSlopeBase = 8;                        // columns: the chain end's
 constexpr int kAnchorShare = 3;                      // an anchor chain: at least 1 / kAnchorShare of the longest
 constexpr int kUnderIsland = 5, kUnderIslandOf = 4;  // the stripe found under 4/5 of an island: it gives way
 constexpr int kRefillPasses = 3;                     // a refilled hole joins its anchors; the next pass reaches further
+// A steep stripe (|dv/du| above this over +-2 columns) is measured across rows too: a
+// column cuts it along its length, so a corner or the end of a face within the cut's
+// reach pulls the column's centre along the stripe by pixels.
+constexpr double kSteepSlope = 1.0;
+constexpr int kMinRowCuts = 3;        // rows with a centre, for the local line
+constexpr double kRowFitPx = 0.5;     // a row centre further off the local line is dropped
+constexpr double kMaxRowShiftPx = 4;  // the refined centre at most this far (along v) beyond the slope's reach
 }  // namespace
 
 CentreLineExtractor::CentreLineExtractor(const VisionSettings& config, int width, int height)
@@ -27,7 +34,7 @@ CentreLineExtractor::CentreLineExtractor(const VisionSettings& config, int width
   const auto w = uz(width), h = uz(height);
   column_minimum_.assign(h, 0);
   column_current_.assign(h, 0);
-  smoothed_.assign(h, 0);
+  smoothed_.assign(std::max(h, w), 0);  // a column, or steep_refine's row cut
   radius_ = gaussian_kernel(config.preprocess.smooth_sigma, taps_);
   for (Polyline* p : {&points_.measured, &points_.middle, &points_.centre}) p->u.assign(w, 0), p->v.assign(w, 0);
 }
@@ -54,7 +61,10 @@ bool CentreLineExtractor::run(const common::ImageView& f, const TemporalMinimum&
   neighbour_criterion(cl, cfg_.neighbour_window, cfg_.neighbour_max_jump_px);
   chain_filter(cl, cfg_.neighbour_max_jump_px, min_chain_points_, kChainFraction, chain_bridge_gap_);
   refill_holes(src, cl);
-  if (cfg_.steger) steger_refine(f, cl);
+  if (cfg_.steger)
+    steger_refine(f, cl);
+  else
+    steep_refine(src, cl);
   interpolate_gaps(cl, cfg_.max_interpolation_gap_px);
   fill_points(cl);
   if (static_cast<int>(points_.measured.size) < need) {
@@ -197,6 +207,77 @@ bool CentreLineExtractor::bridge(const Source& s, int a, int b, float va, float 
     cl.amplitude[ki] = saved_amplitude_[i], cl.state[ki] = saved_state_[i];
   }
   return false;
+}
+
+// Where the stripe is steep, the column's centre moved onto the stripe's centre line
+// as row cuts see it: the rows crossing the stripe near the column's centre, each row's
+// centre (the skewed side: the stripe's far side, +v, is to the left of a stripe falling
+// to the right), a least-squares line u(v) through them, and v where it crosses the
+// column. Row cuts are narrow where column cuts are long, so a corner next to the
+// column (a groove's edge or root) reaches far fewer of them.
+void CentreLineExtractor::steep_refine(const Source& s, CentreLine& cl) noexcept {
+  const bool crossings = cfg_.centre == StripeCentre::crossings;
+  for (int c = cl.first + 2; c <= cl.last - 2; ++c) {
+    const auto ci = uz(c);
+    if (cl.state[ci] != CentreState::measured) continue;
+    const auto a = uz(c - 2), b = uz(c + 2);
+    if (cl.state[a] != CentreState::measured || cl.state[b] != CentreState::measured) continue;
+    const double slope = (cl.v[b] - cl.v[a]) / 4.0;
+    if (std::abs(slope) <= kSteepSlope) continue;
+    // Rows over about +-1.5 columns of the stripe; each row's window: the row cut's
+    // width (the column cut's over the slope) and a margin.
+    const double vc = cl.v[ci], k = 1.0 / slope;  // du/dv along the stripe
+    const int reach = std::clamp(static_cast<int>(std::ceil(1.5 * std::abs(slope))), 3, 12);
+    const int half = std::clamp(static_cast<int>(std::ceil((cl.lower[ci] - cl.upper[ci]) * std::abs(k))) + 6, 6,
+                                cfg_.max_width_px / 2);
+    // The far side (+v) of a stripe falling to the right (k > 0) lies at -u.
+    const float row_skew = static_cast<float>(k > 0 ? 1.0 / cfg_.skew : cfg_.skew);
+    int n = 0;
+    for (int r = static_cast<int>(std::floor(vc)) - reach; r <= static_cast<int>(std::ceil(vc)) + reach; ++r) {
+      if (r < 0 || r >= height_ || n >= kMaxRowCuts) continue;
+      const double ue = c + (r - vc) * k;
+      const int lo = std::max(0, static_cast<int>(std::floor(ue)) - half),
+                hi = std::min(width_ - 1, static_cast<int>(std::ceil(ue)) + half);
+      if (hi - lo < 4) continue;
+      const std::uint8_t* row = s.frame.row(r);
+      const ColumnPeak pk =
+          find_column_peak({row + lo, uz(hi - lo + 1)}, {row + lo, uz(hi - lo + 1)}, s.area.threshold(c),
+                           static_cast<float>(s.area.background()),
+                           static_cast<float>(crossings ? cfg_.crossing_level : cfg_.centroid_level), cfg_.max_width_px,
+                           {taps_, uz(2 * radius_ + 1)}, radius_, {smoothed_.data(), uz(hi - lo + 1)},
+                           crossings ? CentreMode::crossings : CentreMode::centroid, row_skew);
+      if (!pk.found) continue;
+      row_v_[uz(n)] = r, row_u_[uz(n)] = lo + pk.centre, ++n;
+    }
+    // u = p + q (v - vc), least squares; the row farthest off dropped while off by more than kRowFitPx.
+    double p = 0, q = 0;
+    bool fitted = false;
+    while (n >= kMinRowCuts) {
+      double sv = 0, su = 0, svv = 0, svu = 0;
+      for (int i = 0; i < n; ++i) {
+        const double dv = row_v_[uz(i)] - vc;
+        sv += dv, su += row_u_[uz(i)], svv += dv * dv, svu += dv * row_u_[uz(i)];
+      }
+      const double det = n * svv - sv * sv;
+      if (det <= 0) break;
+      q = (n * svu - sv * su) / det, p = (su - q * sv) / n;
+      int worst = 0;
+      double worst_d = 0;
+      for (int i = 0; i < n; ++i)
+        if (const double d = std::abs(row_u_[uz(i)] - p - q * (row_v_[uz(i)] - vc)); d > worst_d)
+          worst_d = d, worst = i;
+      if (worst_d <= kRowFitPx) {
+        fitted = true;
+        break;
+      }
+      row_u_[uz(worst)] = row_u_[uz(n - 1)], row_v_[uz(worst)] = row_v_[uz(n - 1)], --n;
+    }
+    // The rows must see the stripe at the column's slope (same sign, not flatter than 1).
+    if (!fitted || !(q * k > 0) || std::abs(q) >= 1.0) continue;
+    const double v = vc + (c - p) / q;
+    if (std::abs(v - vc) > kMaxRowShiftPx + std::abs(slope)) continue;
+    cl.v[ci] = static_cast<float>(v);
+  }
 }
 
 // Where the stripe is wide (speckle, defocus) or steep, a column cut is a poor

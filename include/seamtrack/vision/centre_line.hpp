@@ -52,6 +52,7 @@ private:
   void refill_holes(const Source& s, CentreLine& cl) noexcept;
   bool bridge(const Source& s, int a, int b, float va, float vb, CentreLine& cl) noexcept;
   void steger_refine(const common::ImageView& f, CentreLine& cl) const noexcept;
+  void steep_refine(const Source& s, CentreLine& cl) noexcept;
   void fill_points(const CentreLine& cl) noexcept;
 
   StripeSettings cfg_;
@@ -64,6 +65,10 @@ private:
   int radius_ = 0;
 
   StripePoints points_;
+
+  // steep_refine: the row cuts around one column.
+  static constexpr int kMaxRowCuts = 32;
+  double row_u_[kMaxRowCuts] = {}, row_v_[kMaxRowCuts] = {};
 
   // refill_holes: a hole's columns, kept while the stripe is sought under them.
   static constexpr int kMaxHole = 64;      // columns
