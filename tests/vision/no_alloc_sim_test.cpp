@@ -8,6 +8,7 @@
 
 #include "../support/alloc_counter.hpp"
 #include "seamtrack/sim/random_scene.hpp"
+#include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 #include "sim_frames.hpp"

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/stripe_profile.hpp"
 #include "sim_frames.hpp"
