@@ -23,6 +23,9 @@ constexpr GrooveLimits kBevelLimits{0.5, 50.0, 15 * kRadPerDegree, 110 * kRadPer
 
 // A square face seen as a jump: consecutive centres this far apart (px) across it.
 constexpr double kHiddenFacePx = 8.0;
+// Centres this many between the square plate's end and the root, on neither line: the
+// face is a wall seen, not hidden.
+constexpr int kSeenFacePoints = 3;
 // A bevel end this close (mm) to the square plate's shadow on it ends there (on
 // random scenes shadowed ends lie within 0.1 mm of it; the sight line is modelled
 // from the camera centre's foot on the laser plane, the camera's own rays along a
@@ -177,6 +180,23 @@ bool BevelLocator::read(const LocatorInput& in, const CornerCandidate& rc, Frame
   if (!root_px) return false;
   why = "bevel: the root is less than half its depth below the square plate";
   if (sign * (main.distance(*root_px) - main.distance(top)) < 0.5 * root_depth) return false;
+  // A hidden face leaves no stripe between the square plate's end and the root: centres
+  // there on neither the bevel nor the plate are a wall seen (a V's steep wall).
+  if (hidden_face_only) {
+    const double lo = std::min(top.x(), edge->x()), hi = std::max(top.x(), edge->x());
+    const double d_top = sign * main.distance(top), d_root = sign * main.distance(*root_px);
+    const double tol = 2 * cfg_.ransac_inlier_px;
+    int seen = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 p(u[i], v[i]);
+      const double d = (sign * main.distance(p) - d_top) / (d_root - d_top);  // 0 at the top, 1 at the root
+      if (p.x() > lo && p.x() < hi && d > 0.25 && d < 0.75 && std::abs(bevel->distance(p)) > tol &&
+          std::abs(top_plate->distance(p)) > tol)
+        ++seen;
+    }
+    why = "bevel: the square face is seen (a wall between the plate's end and the root)";
+    if (seen >= kSeenFacePoints) return false;
+  }
   // The bevel's end, short of the face when the root is open.
   Vec2 bevel_end = *root_px, face_end = *root_px, seam = *root_px;
   const auto from = last_on_line(in.measured, *bevel, edge->x() + dir * excl, root_px->x(), 2 * cfg_.ransac_inlier_px);
