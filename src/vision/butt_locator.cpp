@@ -11,18 +11,22 @@ namespace seamtrack::vision {
 using geometry::Vec2;
 
 namespace {
-constexpr double kRiseInliers = 3.0;     // rises_between: nearer than both plates by this many inlier widths
-constexpr double kClosedLight = 0.05;    // lit_along_plates: a closed seam's line keeps this share of the light ...
-constexpr double kClosedMinGrey = 6.0;   // ... and at least this many grey levels above its surroundings
-constexpr int kPeakRows = 2;             // a column's stripe peak: within this many rows of the line
-constexpr int kSurroundRows = 6;         // its surroundings: this many rows off the line
-constexpr int kReferenceColumns = 9;     // the plate's light: median over this many columns before the end
-constexpr int kMaxDarkLinePoints = 8;    // find_dark_line: the dip at most this many centres each side of its deepest
-constexpr int kDarkLineAround = 8;       // find_dark_line: the light around it from this many centres each side
-constexpr double kMaxGapMm = 6;          // twice the catalogue's widest gap: wider is stripe missing, not a gap
-constexpr double kMaxClosedLineMm = 1;   // a closed seam's dark line: at most this wide ...
-constexpr double kClosedLitShare = 0.8;  // ... with its faint stripe on the plates' line in this share of it
-constexpr double kRivalHole = 0.5;       // another hole at least this share of the gap's width: which is the gap?
+constexpr double kRiseInliers = 3.0;      // rises_between: nearer than both plates by this many inlier widths
+constexpr int kReferenceColumns = 9;      // a plate's light: median over this many columns before its end
+constexpr int kMaxDarkLinePoints = 8;     // find_dark_line: the dip at most this many centres each side of its deepest
+constexpr int kDarkLineAround = 8;        // find_dark_line: the light around it from this many centres each side
+constexpr double kDarkLineShare = 0.58;   // find_dark_line: the dip's light below this share of the light around it,
+constexpr double kDarkLineAlone = 1.4;    // ... any other dip's at least this many times the dip's
+constexpr double kDarkLineMargin = 0.25;  // ... and this share of the light around it more
+constexpr double kMaxGapMm = 6;           // twice the catalogue's widest gap: wider is stripe missing, not a gap
+constexpr double kMaxClosedLineMm = 0.8;  // a closed seam's dark line at most this wide (dirt: from 1 mm)
+constexpr double kLitShare = 0.03;        // a hole whose band light is at least this share of the plates' is lit
+constexpr double kHalfPerSigma = 1.1774;  // a band's half (half the FWHM) in sigmas
+constexpr double kLitColumns = 0.6;       // lit_through: in this share of the hole's columns
+constexpr double kRivalHole = 0.5;        // another hole at least this share of the gap's width: which is the gap?
+constexpr int kWidthSamples = 15;
+constexpr int kMaxHoleColumns =
+    128;  // hole_light: at most this many columns sampled        // stripe_band: columns sampled for the stripe's width
 
 // Another hole in the stripe, beside the one between left_end and right_start, at least
 // kRivalHole of its width and min_gap_px: a dirt patch or a dropout looks like a gap in
@@ -34,6 +38,58 @@ bool rival_hole(const Polyline& m, const FeatureSettings& cfg, int left_end, int
   for (std::size_t i = 1; i < m.size; ++i)
     if (static_cast<int>(i) != right_start && u[i] - u[i - 1] - 1 >= least) return true;
   return false;
+}
+
+// The stripe's full width at half its peak in column c near row v, px (0: none there).
+double fwhm_at(const common::ImageView& f, int c, double v, double background) noexcept {
+  constexpr int kReach = 24;
+  const int r0 = static_cast<int>(std::lround(v));
+  if (c < 0 || c >= f.width || r0 - kReach < 1 || r0 + kReach >= f.height - 1) return 0;
+  auto s = [&](int r) { return (f.at(r - 1, c) + 2.0 * f.at(r, c) + f.at(r + 1, c)) / 4 - background; };
+  int at = r0;
+  for (int r = r0 - 3; r <= r0 + 3; ++r)
+    if (s(r) > s(at)) at = r;
+  const double half = 0.5 * s(at);
+  if (half <= 0) return 0;
+  int a = at, b = at;
+  while (a > r0 - kReach && s(a - 1) >= half) --a;
+  while (b < r0 + kReach && s(b + 1) >= half) ++b;
+  return b - a + 1;
+}
+
+// The band for the stripe along the measured centres: from its median width.
+StripeBand stripe_band(const common::ImageView& f, const Polyline& m, double background) noexcept {
+  double w[kWidthSamples];
+  int n = 0;
+  for (int k = 0; k < kWidthSamples && m.size > 0; ++k) {
+    const std::size_t i = uz(k) * (m.size - 1) / (kWidthSamples - 1);
+    if (const double x = fwhm_at(f, static_cast<int>(std::lround(m.u[i])), m.v[i], background); x > 0) w[n++] = x;
+  }
+  StripeBand b;
+  if (n == 0) return b;
+  std::nth_element(w, w + n / 2, w + n);
+  const double fwhm = w[n / 2];
+  b.half = std::max(1, static_cast<int>(std::lround(0.5 * fwhm)));
+  b.off = static_cast<int>(std::ceil(1.5 * fwhm)) + 1;
+  return b;
+}
+
+// A column's light on the stripe's band at row v, less its surroundings' (broad glow and
+// the background cancel); NaN off the image.
+double band_light(const common::ImageView& f, int c, double v, const StripeBand& b) noexcept {
+  const int r0 = static_cast<int>(std::lround(v));
+  if (c < 0 || c >= f.width || r0 - b.off - b.half < 0 || r0 + b.off + b.half >= f.height) return kNaN;
+  double on = 0, above = 0, below = 0;
+  for (int r = r0 - b.half; r <= r0 + b.half; ++r) on += f.at(r, c);
+  for (int k = 0; k <= b.half; ++k) above += f.at(r0 - b.off - k, c), below += f.at(r0 + b.off + k, c);
+  // The darker side: spatter or a reflection beside the stripe does not dim it.
+  return on / (2 * b.half + 1) - std::min(above, below) / (b.half + 1);
+}
+
+double median(double* x, int n) noexcept {
+  if (n <= 0) return kNaN;
+  std::nth_element(x, x + n / 2, x + n);
+  return x[n / 2];
 }
 }  // namespace
 
@@ -53,49 +109,62 @@ bool ButtLocator::rises_between(const LocatorInput& in, const StripePieces& p) c
   return false;
 }
 
-// Light on the plates' line inside the hole, above its own surroundings (broad glow
-// cancels): a closed seam's dark line, not an open gap.
-bool ButtLocator::lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept {
+// Whether the stripe runs on through the hole along the plates' lines (each plate's own
+// up to the hole's middle: a closed seam's high-low steps there): in at least
+// kLitColumns of the hole's columns clear of the ends' blurred tails (the middle one at
+// least), band light of kLitShare of the plates' (their median over kReferenceColumns
+// columns before each end) with the column's peak on the line. A closed seam's dark
+// line, dirt and a dropout dim the stripe but leave it there; an open gap is dark on
+// the line: a lit wall leaves it at once, a backing lies beyond both lines, a wall's
+// diffuse glow has no peak on it.
+bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band) const noexcept {
   const common::ImageView& f = in.frame;
-  // A column's peak above its surroundings, where the peak is on the line (a reflection
-  // or a spatter streak crossing the hole is not).
-  auto peak = [&](int c, double v) {
-    const int r0 = static_cast<int>(std::lround(v));
-    if (c < 0 || c >= f.width || r0 - kSurroundRows < 0 || r0 + kSurroundRows >= f.height) return 0.0;
-    int best = 0, at = r0;
-    for (int r = r0 - kPeakRows; r <= r0 + kPeakRows; ++r)
-      if (f.at(r, c) > best) best = f.at(r, c), at = r;
-    if (std::abs(at - r0) > 1) return 0.0;
-    const int around = std::min(f.at(r0 - kSurroundRows, c), f.at(r0 + kSurroundRows, c));
-    return static_cast<double>(best - around);
-  };
-  double ref[kReferenceColumns];
-  const int a = static_cast<int>(std::floor(p.ends[0].x()));
-  for (int j = 0; j < kReferenceColumns; ++j) ref[j] = peak(a - 2 - j, on_line(p.lines[0], a - 2 - j).y());
-  std::nth_element(ref, ref + kReferenceColumns / 2, ref + kReferenceColumns);
-  const double need = std::max(kClosedMinGrey, kClosedLight * ref[kReferenceColumns / 2]);
-  // The hole's inner columns (its edge columns are half lit anyway); the middle one at least.
-  int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
-  if (c1 < c0) c0 = c1 = static_cast<int>(std::lround(0.5 * (p.ends[0].x() + p.ends[1].x())));
-  int lit = 0, n = 0;
-  // On each plate's own line up to the hole's middle (a closed seam with high-low steps there).
+  double ref[2 * kReferenceColumns];
+  int n = 0;
+  const int clear = 2 + 2 * band.half;  // past an end's blur
+  const int a = static_cast<int>(std::floor(p.ends[0].x())), z = static_cast<int>(std::ceil(p.ends[1].x()));
+  for (int j = 0; j < kReferenceColumns; ++j) {
+    const int ca = a - clear - j, cz = z + clear + j;
+    if (const double x = band_light(f, ca, on_line(p.lines[0], ca).y(), band); std::isfinite(x)) ref[n++] = x;
+    if (const double x = band_light(f, cz, on_line(p.lines[1], cz).y(), band); std::isfinite(x)) ref[n++] = x;
+  }
+  const double plates = median(ref, n);
+  if (!(plates > 0)) return false;
   const double mid = 0.5 * (p.ends[0].x() + p.ends[1].x());
-  for (int c = c0; c <= c1; ++c, ++n) lit += peak(c, on_line(p.lines[c < mid ? 0 : 1], c).y()) >= need;
-  return lit >= kClosedLitShare * n;
+  int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
+  if (c1 < c0) c0 = c1 = static_cast<int>(std::lround(mid));
+  const int tol = std::max(1, band.half / 2);
+  // The ends' blurred tails reach into the hole (the lens blurs an end no wider than the
+  // stripe across): the most of them is not light of the hole's own.
+  const double sigma = std::max(0.5, band.half / kHalfPerSigma);
+  auto tail = [&](double d) { return 0.5 * std::erfc(d / (sigma * std::sqrt(2.0))); };
+  int lit = 0, cols = 0;
+  for (int c = c0; c <= c1; ++c, ++cols) {
+    const double v = on_line(p.lines[c < mid ? 0 : 1], c).y();
+    const double x = band_light(f, c, v, band);
+    const double own = x / plates - tail(c - p.ends[0].x()) - tail(p.ends[1].x() - c);
+    if (!(own >= kLitShare)) continue;
+    // The column's peak (3 rows smoothed) within the stripe's reach of the line.
+    const int r0 = static_cast<int>(std::lround(v));
+    int at = r0;
+    double best = -1;
+    for (int r = r0 - band.off + 1; r <= r0 + band.off - 1; ++r)
+      if (const double y = f.at(r - 1, c) + 2.0 * f.at(r, c) + f.at(r + 1, c); y > best) best = y, at = r;
+    lit += std::abs(at - r0) <= tol;
+  }
+  return cols > 0 && lit >= kLitColumns * cols;
 }
 
 // A closed seam whose dark line leaves no hole in the centres: the deepest dip of the
-// stripe's light along its centres, below half the light around it, at most
-// kMaxDarkLinePoints wide; the pieces split around it.
-bool ButtLocator::find_dark_line(const LocatorInput& in, int& left_end, int& right_start) const noexcept {
+// stripe's band light along its centres, below kDarkLineShare of the light around it,
+// at most kMaxDarkLinePoints wide; the pieces split around it.
+bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start,
+                                 double& centre) const noexcept {
   const std::size_t n = in.measured.size;
   if (static_cast<int>(n) < 2 * cfg_.min_segment_points + 1) return false;
   auto light = [&](std::size_t i) {
-    const int c = static_cast<int>(std::lround(in.measured.u[i])), r0 = static_cast<int>(std::lround(in.measured.v[i]));
-    double best = 0;
-    for (int r = std::max(0, r0 - kPeakRows); r <= std::min(in.frame.height - 1, r0 + kPeakRows); ++r)
-      best = std::max(best, in.frame.at(r, c) - in.background);
-    return best;
+    const double x = band_light(in.frame, static_cast<int>(std::lround(in.measured.u[i])), in.measured.v[i], band);
+    return std::isfinite(x) ? x : 0.0;
   };
   std::size_t dip = 0;
   double lowest = 1e300;
@@ -111,27 +180,57 @@ bool ButtLocator::find_dark_line(const LocatorInput& in, int& left_end, int& rig
     if (hi < n) around[m++] = light(hi);
   }
   if (m < kDarkLineAround) return false;
-  std::nth_element(around, around + m / 2, around + m);
-  const double half = 0.5 * around[m / 2];
-  if (lowest >= half) return false;
+  const double level = median(around, m);
+  if (!(level > 0) || lowest >= kDarkLineShare * level) return false;
+  // The line alone stands out of the stripe's own speckled light: the deepest dip
+  // elsewhere (beyond twice its reach) is well shallower.
+  double other = 1e300;
+  for (std::size_t i = uz(cfg_.min_segment_points); i + uz(cfg_.min_segment_points) < n; ++i)
+    if (i + 2 * kMaxDarkLinePoints < dip || i > dip + 2 * kMaxDarkLinePoints) other = std::min(other, light(i));
+  if (other < kDarkLineAlone * lowest || other - lowest < kDarkLineMargin * level) return false;
+  // The line: the centres below the level half-way between the dip and its surroundings.
+  const double cut = 0.5 * (lowest + level);
   std::size_t a = dip, b = dip;
-  while (a > 0 && dip - a < uz(kMaxDarkLinePoints) && light(a - 1) < half) --a;
-  while (b + 1 < n && b - dip < uz(kMaxDarkLinePoints) && light(b + 1) < half) ++b;
-  if (a == 0 || b + 1 >= n || light(a - 1) < half || light(b + 1) < half) return false;  // wider than a line
+  while (a > 0 && dip - a < uz(kMaxDarkLinePoints) && light(a - 1) < cut) --a;
+  while (b + 1 < n && b - dip < uz(kMaxDarkLinePoints) && light(b + 1) < cut) ++b;
+  if (a == 0 || b + 1 >= n || light(a - 1) < cut || light(b + 1) < cut) return false;  // wider than a line
   left_end = static_cast<int>(a) - 1, right_start = static_cast<int>(b) + 1;
+  // Its centre: the centres' u weighted by the light missing there.
+  double sw = 0, su = 0;
+  for (std::size_t i = a; i <= b; ++i) {
+    const double w = std::max(0.0, level - light(i));
+    sw += w, su += w * in.measured.u[i];
+  }
+  centre = sw > 0 ? su / sw : in.measured.u[dip];
   return true;
 }
 
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
-  if (!find_break(in.measured, cfg_, kHolesOnly, le, rs) && !find_dark_line(in, le, rs))
-    return no_features(out, "butt: no gap in the stripe");
+  double line_u = 0;
+  const StripeBand band = stripe_band(in.frame, in.measured, in.background);
+  const bool hole = find_break(in.measured, cfg_, kHolesOnly, le, rs);
+  if (!hole && !find_dark_line(in, band, le, rs, line_u)) return no_features(out, "butt: no gap in the stripe");
   if (rival_hole(in.measured, cfg_, le, rs))
     return no_features(out, "butt: more than one gap in the stripe (dirt or a dropout beside the joint)");
   StripePieces p;
   if (!pieces_.fit(in, le, rs, false, p, out)) return false;
+  if (!hole) {  // a closed seam's dark line in the centres: both edges at its centre
+    // The line is on the surface: the stripe runs straight through it (centres pulled off
+    // the plates' lines there are spatter or a reflection over the stripe, not a seam).
+    const double tol = 2 * cfg_.ransac_inlier_px;
+    for (int i = le - 1; i <= rs + 1; ++i) {
+      const Vec2 q(in.measured.u[uz(i)], in.measured.v[uz(i)]);
+      if (std::abs(p.lines[0].distance(q)) > tol && std::abs(p.lines[1].distance(q)) > tol)
+        return no_features(out, "butt: the stripe leaves the plates' lines at the dark line (not a seam line)");
+    }
+    p.ends[0] = on_line(p.lines[0], line_u), p.ends[1] = on_line(p.lines[1], line_u);
+    const auto ha = in.sensor.pixel_to_camera(p.ends[0]), hb = in.sensor.pixel_to_camera(p.ends[1]);
+    if (!ha || !hb) return no_features(out, "butt: the seam line does not triangulate");
+    p.ends_xyz[0] = ha.point, p.ends_xyz[1] = hb.point;
+  }
   Vec2 a = p.ends[0], b = p.ends[1];
-  if (b.x() <= a.x()) return no_features(out, "butt: the stripe pieces overlap, no gap");
+  if (hole && b.x() <= a.x()) return no_features(out, "butt: the stripe pieces overlap, no gap");
   // A stripe that fades over a dark, low-reflectance band leaves a long hole
   // with nothing of a joint in it: missing stripe, not a gap.
   if (cfg_.max_gap_px > 0 && b.x() - a.x() > cfg_.max_gap_px)
@@ -144,8 +243,8 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
     return no_features(out, "butt: the stripe steps back to the other plate's surface (a raised block, not a butt)");
   // Light running on along the plates' line through the hole: a closed seam's dark line
   // when thin, else a dark band of surface (dirt, oxide): an open gap is dark there.
-  const bool closed = lit_along_plates(in, p);
-  if (closed && (p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm)
+  const bool closed = !hole || lit_through(in, p, band);
+  if (hole && closed && (p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm)
     return no_features(out, "butt: the stripe runs on dimly through the hole (a dark band of surface, not a gap)");
   geometry::Vec3 xa = p.ends_xyz[0], xb = p.ends_xyz[1];
   if (closed) {  // both edges at the dark line's centre

@@ -18,15 +18,22 @@
 
 namespace seamtrack::vision {
 
+// The stripe's band across a column (butt_locator.cpp): rows r0 +- half on the stripe,
+// its surroundings from `off` rows away on each side.
+struct StripeBand {
+  int half = 2, off = 6;
+};
+
 class ButtLocator final : public JointLocator {
 public:
   ButtLocator(const VisionSettings& config, int width);  // allocates
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
-  bool find_dark_line(const LocatorInput& in, int& left_end, int& right_start) const noexcept;
+  bool find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start,
+                      double& centre) const noexcept;
   bool rises_between(const LocatorInput& in, const StripePieces& p) const noexcept;
-  bool lit_along_plates(const LocatorInput& in, const StripePieces& p) const noexcept;
+  bool lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band) const noexcept;
 
   FeatureSettings cfg_;
   PieceFitter pieces_;
