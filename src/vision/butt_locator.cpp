@@ -21,9 +21,11 @@ constexpr double kDarkLineMargin = 0.25;  // ... and this share of the light aro
 constexpr double kMaxGapMm = 6;           // twice the catalogue's widest gap: wider is stripe missing, not a gap
 constexpr double kMaxClosedLineMm = 0.8;  // a closed seam's dark line at most this wide (dirt: from 1 mm)
 constexpr double kLitShare = 0.03;        // a hole whose band light is at least this share of the plates' is lit
-constexpr double kHalfPerSigma = 1.1774;  // a band's half (half the FWHM) in sigmas
-constexpr double kLitColumns = 0.6;       // lit_through: in this share of the hole's columns
-constexpr double kRivalHole = 0.5;        // another hole at least this share of the gap's width: which is the gap?
+constexpr double kButtFwhmPerSigma = 2.3548;  // a Gaussian's FWHM in sigmas
+constexpr double kTailsCover = 0.5;           // lit_through: the ends' tails this much of the hole's middle
+constexpr double kNarrowHoleMm = 0.4;         // lit_through: a hole at most this wide with light in its middle
+constexpr double kLitColumns = 0.6;           // lit_through: in this share of the hole's columns
+constexpr double kRivalHole = 0.5;            // another hole at least this share of the gap's width: which is the gap?
 constexpr int kWidthSamples = 15;
 constexpr int kMaxHoleColumns =
     128;  // hole_light: at most this many columns sampled        // stripe_band: columns sampled for the stripe's width
@@ -71,6 +73,7 @@ StripeBand stripe_band(const common::ImageView& f, const Polyline& m, double bac
   const double fwhm = w[n / 2];
   b.half = std::max(1, static_cast<int>(std::lround(0.5 * fwhm)));
   b.off = static_cast<int>(std::ceil(1.5 * fwhm)) + 1;
+  b.sigma = fwhm / kButtFwhmPerSigma;
   return b;
 }
 
@@ -86,7 +89,7 @@ double band_light(const common::ImageView& f, int c, double v, const StripeBand&
   return on / (2 * b.half + 1) - std::min(above, below) / (b.half + 1);
 }
 
-double median(double* x, int n) noexcept {
+double butt_median(double* x, int n) noexcept {
   if (n <= 0) return kNaN;
   std::nth_element(x, x + n / 2, x + n);
   return x[n / 2];
@@ -117,7 +120,8 @@ bool ButtLocator::rises_between(const LocatorInput& in, const StripePieces& p) c
 // line, dirt and a dropout dim the stripe but leave it there; an open gap is dark on
 // the line: a lit wall leaves it at once, a backing lies beyond both lines, a wall's
 // diffuse glow has no peak on it.
-bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band) const noexcept {
+bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band,
+                              double& centre) const noexcept {
   const common::ImageView& f = in.frame;
   double ref[2 * kReferenceColumns];
   int n = 0;
@@ -128,7 +132,7 @@ bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, con
     if (const double x = band_light(f, ca, on_line(p.lines[0], ca).y(), band); std::isfinite(x)) ref[n++] = x;
     if (const double x = band_light(f, cz, on_line(p.lines[1], cz).y(), band); std::isfinite(x)) ref[n++] = x;
   }
-  const double plates = median(ref, n);
+  const double plates = butt_median(ref, n);
   if (!(plates > 0)) return false;
   const double mid = 0.5 * (p.ends[0].x() + p.ends[1].x());
   int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
@@ -136,8 +140,15 @@ bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, con
   const int tol = std::max(1, band.half / 2);
   // The ends' blurred tails reach into the hole (the lens blurs an end no wider than the
   // stripe across): the most of them is not light of the hole's own.
-  const double sigma = std::max(0.5, band.half / kHalfPerSigma);
+  const double sigma = std::max(0.5, band.sigma);
   auto tail = [&](double d) { return 0.5 * std::erfc(d / (sigma * std::sqrt(2.0))); };
+  // A hole narrower than the blur, or than kNarrowHoleMm: its middle is mostly the ends'
+  // tails, and a closed seam's line cannot be told from an open gap there; closed (the
+  // commoner) when its middle has light.
+  const int cm = static_cast<int>(std::lround(mid));
+  const double middle = band_light(f, cm, on_line(p.lines[cm < mid ? 0 : 1], cm).y(), band) / plates;
+  const bool covered = tail(mid - p.ends[0].x()) + tail(p.ends[1].x() - mid) >= kTailsCover ||
+                       ((p.ends_xyz[1] - p.ends_xyz[0]).norm() <= kNarrowHoleMm && middle >= kLitShare);
   int lit = 0, cols = 0;
   for (int c = c0; c <= c1; ++c, ++cols) {
     const double v = on_line(p.lines[c < mid ? 0 : 1], c).y();
@@ -152,7 +163,17 @@ bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, con
       if (const double y = f.at(r - 1, c) + 2.0 * f.at(r, c) + f.at(r + 1, c); y > best) best = y, at = r;
     lit += std::abs(at - r0) <= tol;
   }
-  return cols > 0 && lit >= kLitColumns * cols;
+  // The dark line's centre, when closed: the columns' u weighted by the light missing
+  // there, from half the stripe's width outside the ends.
+  double sw = 0, su = 0;
+  const int w0 = static_cast<int>(std::floor(p.ends[0].x())) - band.half,
+            w1 = static_cast<int>(std::ceil(p.ends[1].x())) + band.half;
+  for (int c = w0; c <= w1; ++c) {
+    const double x = band_light(f, c, on_line(p.lines[c < mid ? 0 : 1], c).y(), band);
+    if (std::isfinite(x) && x < plates) sw += plates - x, su += (plates - x) * c;
+  }
+  centre = sw > 0 ? su / sw : mid;
+  return covered || (cols > 0 && lit >= kLitColumns * cols);
 }
 
 // A closed seam whose dark line leaves no hole in the centres: the deepest dip of the
@@ -180,7 +201,7 @@ bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band,
     if (hi < n) around[m++] = light(hi);
   }
   if (m < kDarkLineAround) return false;
-  const double level = median(around, m);
+  const double level = butt_median(around, m);
   if (!(level > 0) || lowest >= kDarkLineShare * level) return false;
   // The line alone stands out of the stripe's own speckled light: the deepest dip
   // elsewhere (beyond twice its reach) is well shallower.
@@ -224,6 +245,11 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
       if (std::abs(p.lines[0].distance(q)) > tol && std::abs(p.lines[1].distance(q)) > tol)
         return no_features(out, "butt: the stripe leaves the plates' lines at the dark line (not a seam line)");
     }
+    // Its centre from the columns' light on the fitted lines, as a hole's (the centres'
+    // own light is noisier).
+    p.ends[0] = on_line(p.lines[0], in.measured.u[uz(le + 1)]);
+    p.ends[1] = on_line(p.lines[1], in.measured.u[uz(rs - 1)]);
+    lit_through(in, p, band, line_u);
     p.ends[0] = on_line(p.lines[0], line_u), p.ends[1] = on_line(p.lines[1], line_u);
     const auto ha = in.sensor.pixel_to_camera(p.ends[0]), hb = in.sensor.pixel_to_camera(p.ends[1]);
     if (!ha || !hb) return no_features(out, "butt: the seam line does not triangulate");
@@ -243,13 +269,12 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
     return no_features(out, "butt: the stripe steps back to the other plate's surface (a raised block, not a butt)");
   // Light running on along the plates' line through the hole: a closed seam's dark line
   // when thin, else a dark band of surface (dirt, oxide): an open gap is dark there.
-  const bool closed = !hole || lit_through(in, p, band);
+  const bool closed = !hole || lit_through(in, p, band, line_u);
   if (hole && closed && (p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm)
     return no_features(out, "butt: the stripe runs on dimly through the hole (a dark band of surface, not a gap)");
   geometry::Vec3 xa = p.ends_xyz[0], xb = p.ends_xyz[1];
   if (closed) {  // both edges at the dark line's centre
-    const double uc = 0.5 * (a.x() + b.x());
-    a = on_line(p.lines[0], uc), b = on_line(p.lines[1], uc);
+    a = on_line(p.lines[0], line_u), b = on_line(p.lines[1], line_u);
     const auto ha = in.sensor.pixel_to_camera(a), hb = in.sensor.pixel_to_camera(b);
     if (!ha || !hb) return no_features(out, "butt: the seam line does not triangulate");
     xa = ha.point, xb = hb.point;

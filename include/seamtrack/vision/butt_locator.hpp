@@ -22,6 +22,7 @@ namespace seamtrack::vision {
 // its surroundings from `off` rows away on each side.
 struct StripeBand {
   int half = 2, off = 6;
+  double sigma = 1.3;  // the stripe's across, px (its FWHM / 2.355)
 };
 
 class ButtLocator final : public JointLocator {
@@ -33,7 +34,8 @@ private:
   bool find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start,
                       double& centre) const noexcept;
   bool rises_between(const LocatorInput& in, const StripePieces& p) const noexcept;
-  bool lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band) const noexcept;
+  bool lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band,
+                   double& centre) const noexcept;
 
   FeatureSettings cfg_;
   PieceFitter pieces_;
