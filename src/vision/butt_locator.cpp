@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
@@ -24,6 +25,8 @@ constexpr double kLitShare = 0.03;        // a hole whose band light is at least
 constexpr double kButtFwhmPerSigma = 2.3548;  // a Gaussian's FWHM in sigmas
 constexpr double kTailsCover = 0.5;           // lit_through: the ends' tails this much of the hole's middle
 constexpr double kNarrowHoleMm = 0.4;         // lit_through: a hole at most this wide with light in its middle
+constexpr double kWallRmsPx = 1.5;            // wall_corner: the wall's row peaks this close to a line
+constexpr double kWallLight = 0.15;           // ... and at least this share of the plates' peak
 constexpr double kLitColumns = 0.6;           // lit_through: in this share of the hole's columns
 constexpr double kRivalHole = 0.5;            // another hole at least this share of the gap's width: which is the gap?
 constexpr int kWidthSamples = 15;
@@ -93,6 +96,53 @@ double butt_median(double* x, int n) noexcept {
   if (n <= 0) return kNaN;
   std::nth_element(x, x + n / 2, x + n);
   return x[n / 2];
+}
+
+// A lit gap wall below a plate's end (`end` on `line`, the hole towards dir: +1 +u):
+// the stripe leaves the end steeply, away from the camera (far: the rows' direction).
+// Row by row beyond the stripe's own band, the brightest column near the end; when
+// kWallRows of them lie on a steep line, the plate's edge is where that line meets the
+// plate's (the wall's light runs on along the plate's line past the corner and holds
+// the half-light end beyond it). nullopt when no wall is seen.
+std::optional<Vec2> wall_corner(const common::ImageView& f, const Line2& line, const Vec2& end, int dir, int far,
+                                const StripeBand& band, double need) noexcept {
+  constexpr int kWallRows = 12, kWallSpan = 24;
+  double us[kWallSpan], rs[kWallSpan];
+  int n = 0;
+  const int reach = 2 * band.off;
+  const int c0 = static_cast<int>(std::lround(end.x())) - reach, c1 = static_cast<int>(std::lround(end.x())) + reach;
+  if (c0 < 1 || c1 >= f.width - 1) return std::nullopt;
+  for (int k = 0; k < kWallSpan; ++k) {
+    const int r = static_cast<int>(std::lround(end.y())) + far * (band.off + band.half + k);
+    if (r < 0 || r >= f.height) break;
+    int at = -1;
+    double best = need;
+    for (int c = c0; c <= c1; ++c)
+      if (const double y = (f.at(r, c - 1) + 2.0 * f.at(r, c) + f.at(r, c + 1)) / 4; y > best) best = y, at = c;
+    if (at >= 0) us[n] = at, rs[n] = r, ++n;
+  }
+  if (n < kWallRows) return std::nullopt;
+  // u = a + b r by least squares; steep (|b| < 1) and tight.
+  double mr = 0, mu = 0;
+  for (int i = 0; i < n; ++i) mr += rs[i], mu += us[i];
+  mr /= n, mu /= n;
+  double srr = 0, sru = 0;
+  for (int i = 0; i < n; ++i) srr += (rs[i] - mr) * (rs[i] - mr), sru += (rs[i] - mr) * (us[i] - mu);
+  if (srr <= 0) return std::nullopt;
+  const double b = sru / srr, a = mu - b * mr;
+  if (std::abs(b) >= 1) return std::nullopt;
+  double e2 = 0;
+  for (int i = 0; i < n; ++i) e2 += (us[i] - a - b * rs[i]) * (us[i] - a - b * rs[i]);
+  if (std::sqrt(e2 / n) > kWallRmsPx) return std::nullopt;
+  // Where u = a + b v meets the plate's line v = line at u.
+  const Vec2 q0 = on_line(line, end.x()), q1 = on_line(line, end.x() + 1);
+  const double slope = q1.y() - q0.y();  // dv/du along the plate
+  const double den = 1 - b * slope;
+  if (std::abs(den) < 1e-6) return std::nullopt;
+  const double u = (a + b * (q0.y() - slope * end.x())) / den;
+  // Behind the half-light end (the wall's light holds it beyond the corner), near it.
+  if (dir * (end.x() - u) < 0 || std::abs(end.x() - u) > reach) return std::nullopt;
+  return on_line(line, u);
 }
 }  // namespace
 
@@ -226,6 +276,25 @@ bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band,
   return true;
 }
 
+// The plates' stripe peak above the background: the median over kReferenceColumns
+// columns of each before its end (smoothed 3 rows, within 2 rows of the line).
+double ButtLocator::plate_peak(const LocatorInput& in, const StripePieces& p) const noexcept {
+  const common::ImageView& f = in.frame;
+  double ref[2 * kReferenceColumns];
+  int n = 0;
+  for (int s = 0; s < 2; ++s)
+    for (int j = 0; j < kReferenceColumns; ++j) {
+      const int c = static_cast<int>(std::lround(p.ends[s].x())) + (s == 0 ? -4 - j : 4 + j);
+      const int r0 = static_cast<int>(std::lround(on_line(p.lines[s], c).y()));
+      if (c < 0 || c >= f.width || r0 < 3 || r0 + 3 >= f.height) continue;
+      double best = 0;
+      for (int r = r0 - 2; r <= r0 + 2; ++r)
+        best = std::max(best, (f.at(r - 1, c) + 2.0 * f.at(r, c) + f.at(r + 1, c)) / 4 - in.background);
+      ref[n++] = best;
+    }
+  return n > 0 ? butt_median(ref, n) : 0.0;
+}
+
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   int le = -1, rs = -1;
   double line_u = 0;
@@ -272,6 +341,17 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const bool closed = !hole || lit_through(in, p, band, line_u);
   if (hole && closed && (p.ends_xyz[1] - p.ends_xyz[0]).norm() > kMaxClosedLineMm)
     return no_features(out, "butt: the stripe runs on dimly through the hole (a dark band of surface, not a gap)");
+  if (!closed) {  // a lit wall below an end: the edge at its corner with the plate
+    const int far0 = far_side(in.sensor, p.lines[0]), far1 = far_side(in.sensor, p.lines[1]);
+    const int rows0 = (p.lines[0].normal().y() * far0) > 0 ? 1 : -1,
+              rows1 = (p.lines[1].normal().y() * far1) > 0 ? 1 : -1;
+    const double need = in.background + kWallLight * plate_peak(in, p);
+    if (const auto e = wall_corner(in.frame, p.lines[0], a, +1, rows0, band, need)) a = *e;
+    if (const auto e = wall_corner(in.frame, p.lines[1], b, -1, rows1, band, need)) b = *e;
+    const auto ha = in.sensor.pixel_to_camera(a), hb = in.sensor.pixel_to_camera(b);
+    if (!ha || !hb) return no_features(out, "butt: the stripe ends do not triangulate");
+    p.ends_xyz[0] = ha.point, p.ends_xyz[1] = hb.point;
+  }
   geometry::Vec3 xa = p.ends_xyz[0], xb = p.ends_xyz[1];
   if (closed) {  // both edges at the dark line's centre
     a = on_line(p.lines[0], line_u), b = on_line(p.lines[1], line_u);

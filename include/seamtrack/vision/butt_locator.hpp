@@ -33,6 +33,7 @@ public:
 private:
   bool find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start,
                       double& centre) const noexcept;
+  double plate_peak(const LocatorInput& in, const StripePieces& p) const noexcept;
   bool rises_between(const LocatorInput& in, const StripePieces& p) const noexcept;
   bool lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band,
                    double& centre) const noexcept;
