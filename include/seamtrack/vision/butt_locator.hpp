@@ -1,14 +1,16 @@
 // Butt joint: the widest hole in the stripe is the gap (a jump without a hole is a
-// step, not a gap), else a narrow dip of the stripe's light (a closed seam's dark line
-// that left no hole). The plates' pieces beside it are fitted; each ends where its
-// brightness along its line falls to half (an open gap is dark; a lit bottom, a backing
-// seen through the gap, lies beyond both plates' lines and is passed over). Where a
-// faint stripe still runs along the plates' line through a hole at most 1 mm wide, the
-// seam is closed (a dark line, gap 0) and both edges are at the line's centre; through a
-// wider hole it is a dark band of surface (dirt), not a gap: refused. The seam point is the
-// edges' 3-D midpoint, projected. Refused: pieces more than 6 mm apart, a stripe that
-// rises between the plates or steps back to the other plate's surface beyond one (a
-// raised block).
+// step, not a gap), else a narrow, lone dip of the stripe's band light (a closed seam's
+// dark line that left no hole). The plates' pieces beside it are fitted; each ends where
+// its brightness along its line falls to half (an open gap is dark; a lit bottom, a
+// backing seen through the gap, lies beyond both plates' lines and is passed over), or,
+// with a lit gap wall below the end, at the wall's corner with the plate. Where the
+// stripe still runs on along the plates' lines through the hole (beyond the ends'
+// blurred tails), or the hole is narrower than the blur, the seam is closed (a dark
+// line, gap 0, both edges at the line's centre) when at most 0.8 mm wide, else a dark
+// band of surface (dirt, a dropout): refused. The seam point is the edges' 3-D
+// midpoint, projected. Refused: pieces more than 6 mm apart, a stripe that rises
+// between the plates or steps back to the other plate's surface beyond one (a raised
+// block). docs/vision.md "Butt".
 #pragma once
 
 #include "seamtrack/vision/joint_checks.hpp"
