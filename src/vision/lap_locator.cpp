@@ -13,23 +13,30 @@ using geometry::Vec2;
 using geometry::Vec3;
 
 namespace {
-constexpr double kMinStepNoise = 8.0;     // find_step: the smallest offset, in fit residuals ...
-constexpr double kMinStepInliers = 3.0;   // ... and in RANSAC inlier widths
-constexpr double kStepMaxAngle = 0.05;    // find_step: the two sides' largest angle, rad
-constexpr int kMaxStepTests = 64;         // find_step: splits fitted at most
-constexpr double kOffPlateInliers = 4.0;  // a face centre: off both plates' lines by this many inlier widths
-constexpr int kMinFacePoints = 4;         // a seen face: at least this many centres ...
-constexpr double kMinFaceShare = 0.4;     // ... over this share of the step's height
-constexpr double kMinFaceAngle = 0.6;     // ... at least this steep to the plates, rad
+constexpr double kMinStepNoise = 8.0;    // find_step: the smallest offset, in fit residuals ...
+constexpr double kMinStepInliers = 3.0;  // ... and in RANSAC inlier widths
+constexpr double kStepMaxAngle = 0.05;   // find_step: the two sides' largest angle, rad
+constexpr int kMaxStepTests = 64;        // find_step: splits fitted at most
+constexpr double kOffPlateInliers =
+    4.0;  // hidden_root: a rounded edge's tip, off the plate's line by this many inlier widths
+constexpr double kMinFaceAngle = 0.6;     // face_rows: the face at least this steep to the plates, rad
 constexpr double kNearStripePx = 3.0;     // the root: within the edge-root distance plus this of a centre
 constexpr double kMaxStartSlack = 0.25;   // hidden_root: the lower stripe's start off the corner, in step heights ...
 constexpr double kStartSlackMm = 0.2;     // ... plus this
 constexpr double kMaxHidden = 2.0;        // hidden_root: the lower plate hidden behind the edge, in step heights
-constexpr double kFaceMinGrey = 12;       // hidden_root: a grazing face's faint light above the background ...
-constexpr double kFaceLitShare = 0.6;     // ... along this share of the segment from E to the lower start ...
-constexpr double kFaceSkipPx = 4;         // ... its ends left out
 constexpr double kMinCross = 1e-12;       // hidden_root: the view's ray and the lower plate not parallel
-constexpr double kSquareEdgePx = 1.5;     // hidden_root: the lower start this close to the edge's foot: a square edge
+constexpr double kSquareEdgePx = 1.0;     // hidden_root: the lower start this close to the edge's foot: a square edge
+constexpr double kMaxHiddenSpanPx = 1.0;  // hidden_root: the hidden corner's range (square .. along the view), at most
+constexpr double kMaxStartOffGPx = 2.0;  // ... the lower stripe starting this close to G (further: a sheared face, lit)
+constexpr double kFaceRowGrey = 12;      // face_rows: a row's face light above the background, at least
+constexpr double kFaceRowShare = 0.6;    // ... in this share of the rows between the plates' stripes
+constexpr int kMinFaceRows = 4;          // ... and at least this many
+constexpr double kFaceRowOutlierPx = 1.0;  // ... RANSAC's inlier distance
+constexpr double kFaceRowRmsPx = 1.0;      // ... the rest straight within this
+constexpr double kFaceRowSpan = 0.4;       // ... over this share of the step's rows
+constexpr double kFaceRootSlackPx =
+    3;  // the face's corner with the lower plate this close to its stripe's start (+ FWHM/2)
+constexpr double kDefaultFwhmPx = 6;  // stripe_fwhm: when the profile cannot be measured
 }  // namespace
 
 LapLocator::LapLocator(const VisionSettings& config, int width)
@@ -69,37 +76,14 @@ bool LapLocator::find_face(const CornerCandidates& cs, const Polyline& measured,
          static_cast<int>(measured.size) - right_start >= cfg_.min_segment_points;
 }
 
-// The seen face: the centres between the pieces' ends off both plates' lines, a
-// straight line steep to the plates over a good share of the step.
-bool LapLocator::face_line(const Polyline& measured, const StripePieces& p, Line2& face) const noexcept {
-  const double off = kOffPlateInliers * cfg_.ransac_inlier_px;
-  const double u0 = std::min(p.ends[0].x(), p.ends[1].x()), u1 = std::max(p.ends[0].x(), p.ends[1].x());
-  std::size_t i0 = measured.size, i1 = 0;
-  for (std::size_t i = 0; i < measured.size; ++i) {
-    const Vec2 q(measured.u[i], measured.v[i]);
-    if (q.x() < u0 - 1 || q.x() > u1 + 1) continue;
-    if (std::abs(p.lines[0].distance(q)) <= off || std::abs(p.lines[1].distance(q)) <= off) continue;
-    i0 = std::min(i0, i), i1 = i + 1;
-  }
-  if (i1 <= i0 || static_cast<int>(i1 - i0) < kMinFacePoints) return false;
-  const auto l = fit_line({measured.u.data() + i0, i1 - i0}, {measured.v.data() + i0, i1 - i0});
-  if (!l || l->rms > cfg_.ransac_inlier_px) return false;
-  if (angle_between(*l, p.lines[0]) < kMinFaceAngle || angle_between(*l, p.lines[1]) < kMinFaceAngle) return false;
-  const Vec2 a(measured.u[i0], measured.v[i0]), b(measured.u[i1 - 1], measured.v[i1 - 1]);
-  const double step = std::abs(p.lines[1].distance(on_line(p.lines[0], 0.5 * (a.x() + b.x()))));
-  if (std::abs(l->along(b) - l->along(a)) < kMinFaceShare * step) return false;
-  face = *l;
-  return true;
-}
-
-// The face's corners with the plates, within the pieces' ends' span (a line through a
-// rounded edge and the blur of a wide stripe's corner meets the plates far outside it).
-bool LapLocator::face_meets(const StripePieces& p, const Line2& face, int up, Vec2& root, Vec2& edge) const noexcept {
+// The face's corners with the plates (face_rows): the root near the lower stripe's start
+// (its half-light point leans on the face's light by up to half a FWHM), the edge near
+// the upper piece's end (a rounded edge's line meets the plate beyond the arc).
+bool LapLocator::face_corners(const StripePieces& p, const Line2& face, int up, Vec2& root, Vec2& edge) const noexcept {
   const auto r = intersect(face, p.lines[1 - up]), e = intersect(face, p.lines[up]);
   if (!r || !e) return false;
-  const double slack = cfg_.corner_exclusion_px;
-  const double u0 = std::min(p.ends[0].x(), p.ends[1].x()) - slack, u1 = std::max(p.ends[0].x(), p.ends[1].x()) + slack;
-  if (r->x() < u0 || r->x() > u1 || e->x() < u0 || e->x() > u1) return false;
+  const double slack = kFaceRootSlackPx + 0.5 * fwhm_;
+  if ((*r - p.ends[1 - up]).norm() > slack || (*e - p.ends[up]).norm() > slack + 0.5 * (*e - *r).norm()) return false;
   root = *r, edge = *e;
   return true;
 }
@@ -116,13 +100,15 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
   const int away = up == 0 ? -1 : 1;  // from the step over the upper plate
   if (std::abs(lower.distance(p.ends[up])) < kMinStepInliers * cfg_.ransac_inlier_px)
     return no_features(out, "lap: no step between the pieces (one surface)");
+  fwhm_ = stripe_fwhm(in, lower, p.ends[1 - up], away);
   Vec2 edge = p.ends[up], root;
   double conf = p.confidence;
   Line2 face;
-  if (!step_only && face_line(in.measured, p, face) && face_meets(p, face, up, root, edge)) {
+  if (!step_only && face_rows(in, p, up, face) && face_corners(p, face, up, root, edge)) {
   } else if (!hidden_root(in, p, up, step_only, root, out)) {
     return false;
   } else {
+    edge = p.ends[up];
     conf *= 0.8;  // inferred
   }
   if (surfaces_.returns_to(in.measured, upper, lower, edge.x(), away))
@@ -138,14 +124,13 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
   return true;
 }
 
-// The step face unseen. The upper plate's silhouette: its last centre before the break
-// (over a rounded edge the stripe bends down past the line's end), E. The camera's foot
-// on the laser plane is where the plane is seen and lit from, in the plane: on the lower
-// plate's side of the face (square to the lower plate through E's foot) it sees the
-// corner, and the lower plate's stripe starts at the root (one that starts further off
-// than an edge's rounding hides: the plates are apart, not a lap); on the upper side the
-// corner is hidden and the root is E's foot (a square edge), the lower stripe starting
-// at most kMaxHidden step heights further.
+// No light found on the step face. The upper plate's silhouette: its last centre before
+// the break (over a rounded edge the stripe bends down past the line's end), E. The
+// camera's foot on the laser plane is where the plane is seen and lit from, in the
+// plane: on the lower plate's side of the face (square to the lower plate through E's
+// foot) it sees the corner; on the upper side the corner may be hidden. Where the
+// corner cannot be pinned within a pixel from the lines, refused: a refusal is better
+// than a guess.
 bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int up, bool step_only, Vec2& root,
                              FrameResult& out) const noexcept {
   const Line2& lower = p.lines[1 - up];
@@ -172,29 +157,129 @@ bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int 
     return no_features(out, "lap: the lower plate starts further from the step than its edge hides (a gap, not a lap)");
   const auto f = in.sensor.camera_to_pixel(foot);
   if (!f) return no_features(out, "lap: the inner corner does not project");
-  // Where the lower stripe's start and E's foot agree the edge is square: the foot is
-  // the sharper of the two (the start's half-brightness point leans on the stripe's width).
-  const Vec2& lower_start = p.ends[1 - up];
-  bool start_is_root = sees_corner && (lower_start - *f).norm() > kSquareEdgePx;
-  if (!sees_corner) {
-    // A square edge hides the lower plate up to G, where the ray from the view past E
-    // meets it, and the stripe starts there. One that starts clearly beyond G is not
-    // hidden by the edge: the face leans back (sheared) steeper than the view, in view
-    // however dim, and the stripe starts at the corner.
+  // Seen from the lower side: the corner is where the lower stripe starts, but that
+  // half-light point leans on the face's light and E's foot on the edge's rounding;
+  // read (E's foot, the sharper) only where the two agree.
+  if (sees_corner && !step_only && (p.ends[1 - up] - *f).norm() > kSquareEdgePx)
+    return no_features(out, "lap: the lower stripe's start and the edge's foot disagree (the face unseen)");
+  if (!sees_corner && !step_only) {
+    // Seen from the upper side with no light on the face (face_rows): the edge hides
+    // the lower plate up to G, where the ray from the view past E meets it, and the
+    // corner lies between E's foot (a square or rounded edge) and G (a face sheared
+    // back as steep as the view). Its angle unknown, the corner is read only where
+    // that range is short: its middle.
     const Vec3 r = e - view, m = d.cross(r);
-    if (m.squaredNorm() > kMinCross) {
-      const Vec3 g = view + r * ((view - l0.point).cross(d).dot(m) / m.squaredNorm());
-      const auto gp = in.sensor.camera_to_pixel(g);
-      start_is_root = gp && towards_lower * d.dot(start - g) > 0 && (lower_start - *gp).norm() > kSquareEdgePx;
-      // Where the stripe starts at G, a faint light from E down to it is a sheared face
-      // seen at a grazing angle: the corner is its end; a square edge's is dark there.
-      const auto ep = in.sensor.camera_to_pixel(e);
-      if (!start_is_root && ep &&
-          lit_share(in.frame, *ep, lower_start, in.background + kFaceMinGrey, kFaceSkipPx) >= kFaceLitShare)
-        start_is_root = true;
-    }
+    if (m.squaredNorm() <= kMinCross) return no_features(out, "lap: the view runs along the lower plate");
+    const Vec3 g = view + r * ((view - l0.point).cross(d).dot(m) / m.squaredNorm());
+    const auto gp = in.sensor.camera_to_pixel(g);
+    if (!gp || (*gp - *f).norm() > kMaxHiddenSpanPx || (*gp - p.ends[1 - up]).norm() > kMaxStartOffGPx)
+      return no_features(out, "lap: the edge face hides the inner corner (its angle unknown)");
+    root = 0.5 * (*gp + *f);
+    return true;
   }
-  root = start_is_root && !step_only ? lower_start : *f;
+  root = *f;
+  return true;
+}
+
+// The stripe's FWHM across the lower plate's line, px: the median over a few columns
+// into the lower piece (the face's exclusion band and the corner's slack scale with it).
+double LapLocator::stripe_fwhm(const LocatorInput& in, const Line2& lower, const Vec2& start, int away) const noexcept {
+  constexpr int kCols = 5, kReach = 24;
+  double w[kCols];
+  int n = 0;
+  const common::ImageView& f = in.frame;
+  for (int k = 0; k < kCols; ++k) {
+    const int c = static_cast<int>(std::lround(start.x())) - away * (8 + 4 * k);
+    if (c < 0 || c >= f.width) continue;
+    const Vec2 q = on_line(lower, c);
+    const int r0 = static_cast<int>(std::lround(q.y()));
+    int peak_r = -1;
+    double peak = 0;
+    for (int r = std::max(0, r0 - 3); r <= std::min(f.height - 1, r0 + 3); ++r)
+      if (f.at(r, c) - in.background > peak) peak = f.at(r, c) - in.background, peak_r = r;
+    if (peak_r < 0 || peak <= kFaceRowGrey) continue;
+    const double half = 0.5 * peak;
+    auto crossing = [&](int dir) {
+      for (int r = peak_r + dir; r >= 0 && r < f.height && std::abs(r - peak_r) <= kReach; r += dir) {
+        const double a = f.at(r, c) - in.background;
+        if (a < half) {
+          const double b = f.at(r - dir, c) - in.background;
+          return r - dir + dir * (b - half) / std::max(1e-9, b - a);
+        }
+      }
+      return static_cast<double>(peak_r + dir * kReach);
+    };
+    w[n++] = crossing(+1) - crossing(-1);
+  }
+  if (n == 0) return kDefaultFwhmPx;
+  std::nth_element(w, w + n / 2, w + n);
+  return w[n / 2] * std::abs(lower.dir.x());  // across the line, not down the column
+}
+
+// The step face's light row by row between the plates' stripes (a steep face has few
+// columns, and there the column centres lie on the plates): per row the brightest
+// pixel between E, E's foot and the lower stripe's start (a FWHM to each side), off
+// both plates' stripes by a FWHM, and its centroid over the pixels above half its
+// level; a straight line through them over most of those rows.
+bool LapLocator::face_rows(const LocatorInput& in, const StripePieces& p, int up, Line2& face) noexcept {
+  const Line2 &upper = p.lines[up], &lower = p.lines[1 - up];
+  const Vec2 e = p.ends[up], s = p.ends[1 - up], foot = lower.foot(e);
+  const common::ImageView& f = in.frame;
+  const double clear = fwhm_ + 1;
+  const double su = upper.distance(s) > 0 ? 1 : -1, sl = lower.distance(e) > 0 ? 1 : -1;
+  const int c0 = std::max(0, static_cast<int>(std::floor(std::min({e.x(), s.x(), foot.x()}) - fwhm_)));
+  const int c1 = std::min(f.width - 1, static_cast<int>(std::ceil(std::max({e.x(), s.x(), foot.x()}) + fwhm_)));
+  const int r0 = std::max(0, static_cast<int>(std::floor(std::min(e.y(), s.y()))));
+  const int r1 = std::min(f.height - 1, static_cast<int>(std::ceil(std::max(e.y(), s.y()))));
+  int rows = 0;
+  std::size_t n = 0;
+  // A row's light: 3 rows by 3 columns averaged (speckle), above the background.
+  auto light = [&](int r, int c) {
+    double sum = 0;
+    int k = 0;
+    for (int rr = std::max(0, r - 1); rr <= std::min(f.height - 1, r + 1); ++rr)
+      for (int cc = std::max(0, c - 1); cc <= std::min(f.width - 1, c + 1); ++cc) sum += f.at(rr, cc), ++k;
+    return sum / k - in.background;
+  };
+  for (int r = r0; r <= r1 && n < kMaxFaceRows; ++r) {
+    auto free = [&](int c) {
+      const Vec2 q(c, r);
+      return su * upper.distance(q) > clear && sl * lower.distance(q) > clear;
+    };
+    int best_c = -1, k0 = 0;
+    double best = 0;
+    for (int c = c0; c <= c1; ++c) {
+      if (!free(c)) continue;
+      const double a = light(r, c);
+      ++k0;
+      if (a > best) best = a, best_c = c;
+    }
+    if (k0 == 0) continue;
+    ++rows;
+    if (best_c < 0 || best < kFaceRowGrey) continue;
+    double sw = 0, sx = 0;
+    for (int dir : {-1, 1})
+      for (int c = dir < 0 ? best_c : best_c + 1; c >= c0 && c <= c1 && free(c); c += dir) {
+        const double a = light(r, c) - 0.5 * best;
+        if (a < 0) break;
+        sw += a, sx += a * c;
+      }
+    if (sw <= 0) continue;
+    face_x_[n] = sx / sw, face_y_[n] = r;
+    ++n;
+  }
+  if (static_cast<int>(n) < kMinFaceRows || static_cast<double>(n) < kFaceRowShare * rows) return false;
+  const auto l = ransac_line({face_x_.data(), n}, {face_y_.data(), n}, kFaceRowOutlierPx, cfg_.ransac_iterations,
+                             {face_in_.data(), n});
+  if (!l || l->inliers < kMinFaceRows || l->inliers < kFaceRowShare * rows || l->rms > kFaceRowRmsPx) return false;
+  // The inliers' rows cover a good share of the step (a short run's slope does not
+  // carry to the corner).
+  double y0 = face_y_[n - 1], y1 = face_y_[0];
+  for (std::size_t i = 0; i < n; ++i)
+    if (face_in_[i]) y0 = std::min(y0, face_y_[i]), y1 = std::max(y1, face_y_[i]);
+  if (y1 - y0 < kFaceRowSpan * std::abs(s.y() - e.y())) return false;
+  if (angle_between(*l, upper) < kMinFaceAngle || angle_between(*l, lower) < kMinFaceAngle) return false;
+  face = *l;
   return true;
 }
 

@@ -9,6 +9,9 @@
 // stripe.
 #pragma once
 
+#include <array>
+#include <cstdint>
+
 #include "seamtrack/vision/joint_checks.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
 #include "seamtrack/vision/settings.hpp"
@@ -25,9 +28,10 @@ private:
   bool find_face(const CornerCandidates& cs, const Polyline& measured, int& left_end, int& right_start) const noexcept;
   bool find_step(const Polyline& measured, int& left_end, int& right_start) const noexcept;
   bool read(const LocatorInput& in, int left_end, int right_start, bool step_only, FrameResult& out) noexcept;
-  bool face_line(const Polyline& measured, const StripePieces& p, Line2& face) const noexcept;
-  bool face_meets(const StripePieces& p, const Line2& face, int up, geometry::Vec2& root,
-                  geometry::Vec2& edge) const noexcept;
+  bool face_corners(const StripePieces& p, const Line2& face, int up, geometry::Vec2& root,
+                    geometry::Vec2& edge) const noexcept;
+  bool face_rows(const LocatorInput& in, const StripePieces& p, int up, Line2& face) noexcept;
+  double stripe_fwhm(const LocatorInput& in, const Line2& lower, const geometry::Vec2& start, int away) const noexcept;
   bool hidden_root(const LocatorInput& in, const StripePieces& p, int up, bool step_only, geometry::Vec2& root,
                    FrameResult& out) const noexcept;
 
@@ -35,6 +39,10 @@ private:
   double min_jump_px_;  // a jump without a hole that find_break takes as the break
   PieceFitter pieces_;
   SurfaceCheck surfaces_;
+  static constexpr std::size_t kMaxFaceRows = 256;
+  std::array<double, kMaxFaceRows> face_x_{}, face_y_{};  // face_rows: the rows' centres
+  std::array<std::uint8_t, kMaxFaceRows> face_in_{};      // ... RANSAC's inliers
+  double fwhm_ = 0;                                       // the stripe's, across the lower plate (read)
 };
 
 }  // namespace seamtrack::vision
