@@ -75,6 +75,7 @@ Section<Vis> make_vision_section() {
       field("features.min_segment_points", at<&Vis::features, &Feat::min_segment_points>(), int_in(2, 10000), "8"),
       field("features.ransac_iterations", at<&Vis::features, &Feat::ransac_iterations>(), int_in(1, 10000), "64"),
       field("features.ransac_inlier_px", at<&Vis::features, &Feat::ransac_inlier_px>(), num_in(0.01, 100), "0.8"),
+      field("features.lap_square_edge", at<&Vis::features, &Feat::lap_square_edge>(), boolean(), "true"),
       field("features.border_px", at<&Vis::features, &Feat::border_px>(), num_in(0.1, 1000), "5.0"),
       checked(field("features.hanning_window", at<&Vis::features, &Feat::hanning_window>(), int_in(1, 101), "9"),
               [](const Node& map, const Vis& v) {

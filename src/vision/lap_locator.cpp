@@ -101,6 +101,13 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
   if (std::abs(lower.distance(p.ends[up])) < kMinStepInliers * cfg_.ransac_inlier_px)
     return no_features(out, "lap: no step between the pieces (one surface)");
   fwhm_ = stripe_fwhm(in, lower, p.ends[1 - up], away);
+  if (!step_only)
+    for (int k = 0; k < 2; ++k) {
+      p.ends[k] = stripe_end(in, p.lines[k], p.ends[k], k == 0 ? 1 : -1);
+      const auto h = in.sensor.pixel_to_camera(p.ends[k]);
+      if (!h) return no_features(out, "the stripe ends do not triangulate");
+      p.ends_xyz[k] = h.point;
+    }
   Vec2 edge = p.ends[up], root;
   double conf = p.confidence;
   Line2 face;
@@ -139,7 +146,8 @@ bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int 
   Vec3 e = p.ends_xyz[up];
   const std::size_t last = up == 0 ? uz(p.split[0]) : uz(p.split[1]);
   const Vec2 tip(in.measured.u[last], in.measured.v[last]);
-  if (!step_only && std::abs(p.lines[up].distance(tip)) > kOffPlateInliers * cfg_.ransac_inlier_px)
+  if (!step_only && !cfg_.lap_square_edge &&
+      std::abs(p.lines[up].distance(tip)) > kOffPlateInliers * cfg_.ransac_inlier_px)
     if (const auto h = in.sensor.pixel_to_camera(tip)) e = h.point;
   const Vec3 d = (l1.point - l0.point).normalized();
   const Vec3 foot = l0.point + d * d.dot(e - l0.point), start = p.ends_xyz[1 - up];
@@ -157,22 +165,38 @@ bool LapLocator::hidden_root(const LocatorInput& in, const StripePieces& p, int 
     return no_features(out, "lap: the lower plate starts further from the step than its edge hides (a gap, not a lap)");
   const auto f = in.sensor.camera_to_pixel(foot);
   if (!f) return no_features(out, "lap: the inner corner does not project");
-  // Seen from the lower side: the corner is where the lower stripe starts, but that
-  // half-light point leans on the face's light and E's foot on the edge's rounding;
-  // read (E's foot, the sharper) only where the two agree.
-  if (sees_corner && !step_only && (p.ends[1 - up] - *f).norm() > kSquareEdgePx)
-    return no_features(out, "lap: the lower stripe's start and the edge's foot disagree (the face unseen)");
-  if (!sees_corner && !step_only) {
+  // Seen from the lower side: the corner is where the lower stripe starts; E's foot,
+  // the sharper, where the two agree (the start's half-light point leans on the
+  // stripe's width and the face's light, E's foot on the edge's rounding).
+  // A sheared or rounded edge's face is in view from here: light on it not read
+  // (face_rows), the start leans on it by more than a pixel.
+  if (sees_corner) {
+    const bool agree = step_only || (p.ends[1 - up] - *f).norm() <= kSquareEdgePx;
+    if (!agree && !cfg_.lap_square_edge)
+      return no_features(out, "lap: the face in view not read, and the lower stripe's start off the edge's foot");
+    root = agree ? *f : p.ends[1 - up];
+    return true;
+  }
+  if (!step_only) {
     // Seen from the upper side with no light on the face (face_rows): the edge hides
     // the lower plate up to G, where the ray from the view past E meets it, and the
-    // corner lies between E's foot (a square or rounded edge) and G (a face sheared
-    // back as steep as the view). Its angle unknown, the corner is read only where
-    // that range is short: its middle.
+    // stripe starts there (further on: a face in view but not read). The corner lies
+    // between E's foot (a square edge) and G (a face sheared back as steep as the
+    // view): E's foot where the edge is known square (features.lap_square_edge), else
+    // the range's middle where it is at most a pixel long, else refused.
     const Vec3 r = e - view, m = d.cross(r);
     if (m.squaredNorm() <= kMinCross) return no_features(out, "lap: the view runs along the lower plate");
     const Vec3 g = view + r * ((view - l0.point).cross(d).dot(m) / m.squaredNorm());
     const auto gp = in.sensor.camera_to_pixel(g);
-    if (!gp || (*gp - *f).norm() > kMaxHiddenSpanPx || (*gp - p.ends[1 - up]).norm() > kMaxStartOffGPx)
+    // A square edge's face is out of view from here: only a gap moves the start off G.
+    const double off = cfg_.lap_square_edge ? kMaxStartOffGPx + 0.5 * fwhm_ : kMaxStartOffGPx;
+    if (!gp || (*gp - p.ends[1 - up]).norm() > off)
+      return no_features(out, "lap: the lower stripe starts off where the edge hides it (the face unread)");
+    if (cfg_.lap_square_edge) {
+      root = *f;
+      return true;
+    }
+    if ((*gp - *f).norm() > kMaxHiddenSpanPx)
       return no_features(out, "lap: the edge face hides the inner corner (its angle unknown)");
     root = 0.5 * (*gp + *f);
     return true;
@@ -214,6 +238,35 @@ double LapLocator::stripe_fwhm(const LocatorInput& in, const Line2& lower, const
   if (n == 0) return kDefaultFwhmPx;
   std::nth_element(w, w + n / 2, w + n);
   return w[n / 2] * std::abs(lower.dir.x());  // across the line, not down the column
+}
+
+// A piece's end along its line: where the light (the brightest within 2 px across)
+// falls to half the plate's, that level taken from 1.5 FWHM back (next to the end the
+// blur has dimmed it, and half of a dimmed level lies out beyond the end).
+Vec2 LapLocator::stripe_end(const LocatorInput& in, const Line2& line, const Vec2& from, int dir) const noexcept {
+  const common::ImageView& f = in.frame;
+  auto amp = [&](int c) {
+    if (c < 0 || c >= f.width) return 0.0;
+    const int r0 = static_cast<int>(std::lround(on_line(line, c).y()));
+    double best = 0;
+    for (int r = std::max(0, r0 - 2); r <= std::min(f.height - 1, r0 + 2); ++r)
+      best = std::max(best, f.at(r, c) - in.background);
+    return best;
+  };
+  const int back = static_cast<int>(std::lround(1.5 * fwhm_)) + 2;
+  const int c0 = static_cast<int>(std::lround(from.x())) - dir * back;
+  double ref[9];
+  for (int j = 0; j < 9; ++j) ref[j] = amp(c0 - dir * j);
+  std::nth_element(ref, ref + 4, ref + 9);
+  const double half = 0.5 * ref[4];
+  double prev = amp(c0);
+  if (prev < half) return from;
+  for (int c = c0, k = 0; k < 2 * back + 8; ++k, c += dir) {
+    const double next = amp(c + dir);
+    if (next < half) return on_line(line, c + dir * (prev - half) / std::max(1e-9, prev - next));
+    prev = next;
+  }
+  return from;
 }
 
 // The step face's light row by row between the plates' stripes (a steep face has few

@@ -166,6 +166,8 @@ vision::VisionSettings still_settings(vision::JointType joint, const sim::Scene&
   vc.joint = joint;
   vc.roi.enabled = false;
   vc.gating.enabled = false;
+  // The lap's edge preparation is the user's to declare, as the family is.
+  vc.features.lap_square_edge = scene.joint.type != sim::JointType::lap || scene.joint.edge == sim::LapEdge::square;
   if (scene.optics.skew != 1.0) {
     vc.stripe.centre = vision::StripeCentre::crossings;
     vc.stripe.skew = scene.optics.skew;

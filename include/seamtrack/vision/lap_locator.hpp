@@ -30,6 +30,8 @@ private:
   bool read(const LocatorInput& in, int left_end, int right_start, bool step_only, FrameResult& out) noexcept;
   bool face_corners(const StripePieces& p, const Line2& face, int up, geometry::Vec2& root,
                     geometry::Vec2& edge) const noexcept;
+  geometry::Vec2 stripe_end(const LocatorInput& in, const Line2& line, const geometry::Vec2& from,
+                            int dir) const noexcept;
   bool face_rows(const LocatorInput& in, const StripePieces& p, int up, Line2& face) noexcept;
   double stripe_fwhm(const LocatorInput& in, const Line2& lower, const geometry::Vec2& start, int away) const noexcept;
   bool hidden_root(const LocatorInput& in, const StripePieces& p, int up, bool step_only, geometry::Vec2& root,

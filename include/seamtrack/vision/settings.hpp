@@ -118,8 +118,9 @@ struct FeatureSettings {
   double ransac_inlier_px = 0.8;
   double border_px = 5.0;  // §5.2: border where the profile is this close to the main vector
   int hanning_window = 9;
-  int min_gap_px = 3;                               // butt: a stripe break at least this wide
-  int max_gap_px = 0;                               // butt: a wider break is missing stripe, not a gap (0: no limit)
+  int min_gap_px = 3;           // butt: a stripe break at least this wide
+  int max_gap_px = 0;           // butt: a wider break is missing stripe, not a gap (0: no limit)
+  bool lap_square_edge = true;  // lap: the upper plate's edge is cut square (a hidden corner is inferred)
   std::optional<std::array<double, 2>> desired_uv;  // §6.3: pick the candidate nearest this
 };
 
