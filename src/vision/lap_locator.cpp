@@ -36,7 +36,9 @@ constexpr double kFaceRowRmsPx = 1.0;      // ... the rest straight within this
 constexpr double kFaceRowSpan = 0.4;       // ... over this share of the step's rows
 constexpr double kFaceRootSlackPx =
     3;  // the face's corner with the lower plate this close to its stripe's start (+ FWHM/2)
-constexpr double kDefaultFwhmPx = 6;  // stripe_fwhm: when the profile cannot be measured
+constexpr double kMaxPlatesAngle = 0.8;  // read: the plates' 3-D lines at most this far from parallel, rad
+constexpr double kMaxFaceSlant = 2.0;     // read: the edge-root distance, at most this many step heights (+ FWHM)
+constexpr double kDefaultFwhmPx = 6;      // stripe_fwhm: when the profile cannot be measured
 }  // namespace
 
 LapLocator::LapLocator(const VisionSettings& config, int width)
@@ -118,6 +120,20 @@ bool LapLocator::read(const LocatorInput& in, int left_end, int right_start, boo
     edge = p.ends[up];
     conf *= 0.8;  // inferred
   }
+  // A lap's plates are parallel (3-D, in the laser plane): two lines far from it are
+  // no lap (streaks of spatter with the laser off).
+  {
+    const auto u0 = in.sensor.pixel_to_camera(upper.at(-50)), u1 = in.sensor.pixel_to_camera(upper.at(50));
+    const auto w0 = in.sensor.pixel_to_camera(lower.at(-50)), w1 = in.sensor.pixel_to_camera(lower.at(50));
+    if (!u0 || !u1 || !w0 || !w1) return no_features(out, "lap: the plates do not triangulate");
+    const double c = std::abs((u1.point - u0.point).normalized().dot((w1.point - w0.point).normalized()));
+    if (c < std::cos(kMaxPlatesAngle)) return no_features(out, "lap: the plates are not parallel");
+  }
+  // The edge face stands steep on the lower plate (square, sheared to 25 degrees, seen
+  // turned by 15): an edge far along the plate from the corner is no step face (lines
+  // fitted to spatter with the laser off).
+  if ((edge - root).norm() > kMaxFaceSlant * std::abs(lower.distance(edge)) + fwhm_)
+    return no_features(out, "lap: the edge and the inner corner make no step face");
   if (surfaces_.returns_to(in.measured, upper, lower, edge.x(), away))
     return no_features(out, "lap: the stripe steps back to the lower surface beyond the upper plate (a raised block)");
   const std::size_t n = in.measured.size;
