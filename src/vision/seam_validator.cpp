@@ -46,6 +46,8 @@ constexpr double kMaxButtGapMm = 3.5;
 // The stripe at the joint at least this share of the whole stripe's median amplitude:
 // a reflection or ghost line is dimmer (simulated: 0.25).
 constexpr double kMinAmplitudeShare = 0.4;
+// A butt's plates: the dimmer side's stripe at least this share of the brighter's.
+constexpr double kMinSideShare = 0.3;
 constexpr double kProbePx = 50;     // along a plate line for its 3-D direction
 constexpr double kMinStepPx = 2.0;  // a lap's edge above its root, px
 
@@ -127,28 +129,41 @@ bool SeamValidator::check(const LocatorInput& in, JointType joint, FrameResult& 
     return no_features(out, why);
   if (dim_at_joint(breaks[0] - window_px_, breaks[n - 1] + window_px_, out))
     return no_features(out, "the stripe at the joint is much dimmer than the rest (a reflection or ghost line)");
+  if (joint == JointType::butt && unequal_sides(breaks[0], breaks[n - 1], out))
+    return no_features(out, "butt: the stripe is much dimmer on one side of the break (dirt, not the seam)");
   if (const char* why = implausible(in, joint, out)) return no_features(out, why);
   return true;
+}
+
+// The median amplitude of the measured columns c0..c1 (0 with none).
+float SeamValidator::median_amplitude(const CentreLine& cl, int c0, int c1) noexcept {
+  c0 = std::max(c0, cl.first), c1 = std::min(c1, cl.last);
+  std::size_t n = 0;
+  for (int c = c0; c <= c1; ++c)
+    if (cl.state[static_cast<std::size_t>(c)] == CentreState::measured)
+      amplitudes_[n++] = cl.amplitude[static_cast<std::size_t>(c)];
+  if (n == 0) return 0.0f;
+  const auto mid = amplitudes_.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(amplitudes_.begin(), mid, amplitudes_.begin() + static_cast<std::ptrdiff_t>(n));
+  return *mid;
 }
 
 // The median amplitude of the measured columns in [u0, u1] against the whole stripe's.
 bool SeamValidator::dim_at_joint(double u0, double u1, const FrameResult& out) noexcept {
   const CentreLine& cl = out.centre;
-  // The median over the measured columns c0..c1 (0 with none).
-  const auto median = [&](int c0, int c1) {
-    std::size_t n = 0;
-    for (int c = c0; c <= c1; ++c)
-      if (cl.state[static_cast<std::size_t>(c)] == CentreState::measured)
-        amplitudes_[n++] = cl.amplitude[static_cast<std::size_t>(c)];
-    if (n == 0) return 0.0f;
-    const auto mid = amplitudes_.begin() + static_cast<std::ptrdiff_t>(n / 2);
-    std::nth_element(amplitudes_.begin(), mid, amplitudes_.begin() + static_cast<std::ptrdiff_t>(n));
-    return *mid;
-  };
-  const float whole = median(cl.first, cl.last);
-  const float local =
-      median(std::max(cl.first, static_cast<int>(std::ceil(u0))), std::min(cl.last, static_cast<int>(u1)));
+  const float whole = median_amplitude(cl, cl.first, cl.last);
+  const float local = median_amplitude(cl, static_cast<int>(std::ceil(u0)), static_cast<int>(u1));
   return whole > 0 && local > 0 && local < kMinAmplitudeShare * whole;
+}
+
+// Plates in one plane (a butt's) reflect the laser alike: the stripe over a fit window
+// on one side of the break much dimmer than on the other is a dark patch on the plate
+// (dirt, a dropout's residual light) read as the gap, not the seam.
+bool SeamValidator::unequal_sides(double u0, double u1, const FrameResult& out) noexcept {
+  const CentreLine& cl = out.centre;
+  const float left = median_amplitude(cl, static_cast<int>(std::floor(u0 - window_px_)), static_cast<int>(u0));
+  const float right = median_amplitude(cl, static_cast<int>(std::ceil(u1)), static_cast<int>(u1 + window_px_));
+  return left > 0 && right > 0 && std::min(left, right) < kMinSideShare * std::max(left, right);
 }
 
 // A step in the stripe near the joint that none of its features accounts for: another

@@ -28,7 +28,9 @@ public:
 private:
   bool on_stripe(const Polyline& measured, const geometry::Vec2& p) const noexcept;
   const char* stray_step(const Polyline& measured, double u0, double u1, const FrameResult& out) const noexcept;
+  float median_amplitude(const CentreLine& cl, int c0, int c1) noexcept;
   bool dim_at_joint(double u0, double u1, const FrameResult& out) noexcept;
+  bool unequal_sides(double u0, double u1, const FrameResult& out) noexcept;
   bool offset(const LocatorInput& in, const Line2& plate, const geometry::Vec2& a, const geometry::Vec2& b,
               double& along, double& across) const noexcept;
   const char* lap_implausible(const LocatorInput& in, const FrameResult& out) noexcept;
@@ -42,7 +44,7 @@ private:
   int d2_step_px_;
   ProfileExplainer explainer_;
   Explanation explanation_;
-  std::vector<float> amplitudes_;  // dim_at_joint's scratch
+  std::vector<float> amplitudes_;  // median_amplitude's scratch
 };
 
 }  // namespace seamtrack::vision
