@@ -16,6 +16,11 @@ constexpr int kSlopeBase = 8;                        // columns: the chain end's
 constexpr int kAnchorShare = 3;                      // an anchor chain: at least 1 / kAnchorShare of the longest
 constexpr int kUnderIsland = 5, kUnderIslandOf = 4;  // the stripe found under 4/5 of an island: it gives way
 constexpr int kRefillPasses = 3;                     // a refilled hole joins its anchors; the next pass reaches further
+// A column cut this many times the stripe's median cut (widened by the local slope) is
+// the stripe run into glare (the arc's glow, a glint beside it): its centre is pulled
+// towards the glare (random scenes: 30-58 px cuts 9 px off beside an 11 px stripe).
+constexpr float kGlareCut = 2.5f;
+constexpr int kGlareSlopeColumns = 3;  // the slope from the measured centres this far each side
 }  // namespace
 
 CentreLineExtractor::CentreLineExtractor(const VisionSettings& config, int width, int height)
@@ -26,6 +31,8 @@ CentreLineExtractor::CentreLineExtractor(const VisionSettings& config, int width
       height_(height) {
   const auto w = uz(width), h = uz(height);
   column_minimum_.assign(h, 0);
+  cuts_.assign(w, 0);
+  glare_.assign(w, 0);
   column_current_.assign(h, 0);
   smoothed_.assign(h, 0);
   radius_ = gaussian_kernel(config.preprocess.smooth_sigma, taps_);
@@ -51,6 +58,7 @@ bool CentreLineExtractor::run(const common::ImageView& f, const TemporalMinimum&
     out.status = Status::no_stripe, out.reason = "too few columns with a stripe peak";
     return false;
   }
+  reject_glare_cuts(cl);
   neighbour_criterion(cl, cfg_.neighbour_window, cfg_.neighbour_max_jump_px);
   chain_filter(cl, cfg_.neighbour_max_jump_px, min_chain_points_, kChainFraction, chain_bridge_gap_);
   refill_holes(src, cl);
@@ -62,6 +70,38 @@ bool CentreLineExtractor::run(const common::ImageView& f, const TemporalMinimum&
     return false;
   }
   return true;
+}
+
+// Columns whose cut is far wider than the stripe's (for its local slope): the run merged
+// with glare, its centre pulled off the stripe. A steep face's long cut has the slope.
+void CentreLineExtractor::reject_glare_cuts(CentreLine& cl) noexcept {
+  std::size_t n = 0;
+  for (int c = cl.first; c <= cl.last; ++c)
+    if (cl.state[uz(c)] == CentreState::measured) cuts_[n++] = cl.lower[uz(c)] - cl.upper[uz(c)];
+  if (n < 3) return;
+  const auto mid = cuts_.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(cuts_.begin(), mid, cuts_.begin() + static_cast<std::ptrdiff_t>(n));
+  const float typical = *mid;
+  // The slope at c from the nearest measured centres up to kGlareSlopeColumns each side.
+  const auto slope = [&](int c) {
+    int a = -1, b = -1;
+    for (int k = 1; k <= kGlareSlopeColumns && a < 0; ++k)
+      if (c - k >= cl.first && cl.state[uz(c - k)] == CentreState::measured) a = c - k;
+    for (int k = 1; k <= kGlareSlopeColumns && b < 0; ++k)
+      if (c + k <= cl.last && cl.state[uz(c + k)] == CentreState::measured) b = c + k;
+    if (a < 0 && b < 0) return 0.0f;
+    if (a < 0) a = c;
+    if (b < 0) b = c;
+    return (cl.v[uz(b)] - cl.v[uz(a)]) / static_cast<float>(b - a);
+  };
+  // Marked after all are judged, so a glare column's neighbours still give its slope.
+  for (int c = cl.first; c <= cl.last; ++c) {
+    if (cl.state[uz(c)] != CentreState::measured) continue;
+    const float s = slope(c), cut = cl.lower[uz(c)] - cl.upper[uz(c)];
+    glare_[uz(c)] = cut > kGlareCut * typical * std::sqrt(1 + s * s);
+  }
+  for (int c = cl.first; c <= cl.last; ++c)
+    if (cl.state[uz(c)] == CentreState::measured && glare_[uz(c)]) cl.state[uz(c)] = CentreState::rejected;
 }
 
 // Measured centres for fits; centre and middle line incl. interpolation.

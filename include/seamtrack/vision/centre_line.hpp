@@ -51,6 +51,7 @@ private:
   bool measure_column(const Source& s, int col, int lo, int hi, float near, CentreLine& cl) noexcept;
   void refill_holes(const Source& s, CentreLine& cl) noexcept;
   bool bridge(const Source& s, int a, int b, float va, float vb, CentreLine& cl) noexcept;
+  void reject_glare_cuts(CentreLine& cl) noexcept;
   void steger_refine(const common::ImageView& f, CentreLine& cl) const noexcept;
   void fill_points(const CentreLine& cl) noexcept;
 
@@ -60,6 +61,8 @@ private:
 
   std::vector<std::uint8_t> column_minimum_, column_current_;  // one column: (20), the current frame
   std::vector<float> smoothed_;                                // find_column_peak's scratch
+  std::vector<float> cuts_;                                    // reject_glare_cuts: the measured columns' cuts
+  std::vector<std::uint8_t> glare_;                            // reject_glare_cuts: per column, a glare cut
   float taps_[31] = {};                                        // the Gaussian along a column
   int radius_ = 0;
 
