@@ -4,7 +4,12 @@
 // reports, so a regression fails.
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include "random_eval.hpp"
+#include "seamtrack/sim/random_scene.hpp"
+#include "seamtrack/sim/renderer.hpp"
+#include "seamtrack/vision/pipeline.hpp"
 
 using namespace seamtrack;
 
@@ -70,4 +75,30 @@ TEST(RandomScenes, FewFalseOk) {
   for (const auto& [key, s] : report().by_joint) false_ok += s.false_ok, detected += s.detected;
   EXPECT_GT(detected, 0);
   EXPECT_LE(false_ok, 3);
+}
+
+// Disturbed scenes of the tuning set (seed 1) that were once reported ok far from the
+// seam: right within 1 px or refused. A dirt patch on one plate of a butt read as its
+// gap, 167 and 240 px from the joint.
+TEST(RandomScenes, TuningFramesOnceFarOffAreRightOrRefused) {
+  struct Case {
+    sim::JointType joint;
+    std::uint64_t index;
+  };
+  for (const Case c : {Case{sim::JointType::butt, 7000065}, Case{sim::JointType::butt, 7000369}}) {
+    sim::RandomSceneOptions ro;
+    ro.joint = c.joint;
+    const sim::RandomScene rs = sim::draw_random_scene(1, c.index, ro);
+    sim::Renderer renderer(rs.scene);
+    sim::GroundTruth truth = renderer.make_ground_truth();
+    cv::Mat image(renderer.height(), renderer.width(), CV_8UC1);
+    const common::MutableImageView view{image.data, image.cols, image.rows, std::ptrdiff_t(image.step)};
+    ASSERT_EQ(renderer.render_frame(0, view, truth), sim::RenderStatus::ok) << c.index;
+    const auto family = vision::parse_joint_type(sim::family(c.joint));
+    ASSERT_TRUE(family);
+    vision::Pipeline p(test::still_settings(*family, rs.scene), rs.scene.sensor);
+    auto r = p.make_result();
+    p.process(image, r);
+    if (r.ok()) EXPECT_LE((r.seam.uv - truth.seam_point.pixel).norm(), 1.0) << c.index;
+  }
 }
