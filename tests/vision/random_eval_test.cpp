@@ -99,6 +99,8 @@ TEST(RandomScenes, TuningFramesOnceFarOffAreRightOrRefused) {
     vision::Pipeline p(test::still_settings(*family, rs.scene), rs.scene.sensor);
     auto r = p.make_result();
     p.process(image, r);
-    if (r.ok()) EXPECT_LE((r.seam.uv - truth.seam_point.pixel).norm(), 1.0) << c.index;
+    if (r.ok()) {
+      EXPECT_LE((r.seam.uv - truth.seam_point.pixel).norm(), 1.0) << c.index;
+    }
   }
 }
