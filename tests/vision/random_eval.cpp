@@ -119,8 +119,9 @@ void negatives(const sim::Scene& scene, const Frame& f, const std::vector<vision
 }
 
 // The frame through `joint: auto`: the family it names (none for a negative) against the truth.
-void classify(const sim::Scene& scene, const Frame& f, const std::string& truth, bool visible, const std::string& label,
-              bool verbose, EvalReport& report) {
+// readable: the true family's own pipeline read this frame ok within 1 px.
+void classify(const sim::Scene& scene, const Frame& f, const std::string& truth, bool visible, bool readable,
+              const std::string& label, bool verbose, EvalReport& report) {
   vision::Pipeline p(still_settings(vision::JointType::automatic, scene), scene.sensor);
   auto r = p.make_result();
   p.process(f.image, r);
@@ -135,11 +136,20 @@ void classify(const sim::Scene& scene, const Frame& f, const std::string& truth,
     c.right += named == truth;
     c.wrong += r.ok() && named != truth;
     c.refused += !r.ok();
+    if (readable) {
+      ++c.readable;
+      c.readable_right += named == truth;
+      c.readable_wrong += r.ok() && named != truth;
+      c.readable_refused += !r.ok();
+    }
   } else {
     return;
   }
+  if (r.ok() && named != truth) ++report.confusion[{truth, named}];
   if (verbose && named != truth && (truth == "none" || r.ok()))
     std::printf("  %s: auto named %s\n", label.c_str(), named.c_str());
+  else if (verbose && readable && !r.ok())
+    std::printf("  %s: auto refused a frame its family reads: %s\n", label.c_str(), r.reason);
 }
 
 std::string bin(double x, std::initializer_list<double> edges, const char* unit) {
@@ -227,7 +237,7 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
   const std::string label = std::string(sim::to_string(it.joint)) + " " + condition + " #" + std::to_string(it.index);
   if (is_negative(it.joint)) {
     negatives(rs.scene, f, families, "no joint", label, o.verbose, report);
-    if (o.classify) classify(rs.scene, f, "none", false, label, o.verbose, report);
+    if (o.classify) classify(rs.scene, f, "none", false, false, label, o.verbose, report);
     // The same scene with the laser off: arc, spatter and reflections only.
     sim::Scene dark = rs.scene;
     dark.optics.peak = 0;
@@ -247,8 +257,11 @@ void evaluate_scene(const EvalOptions& o, const Item& it, const std::vector<visi
   score(f, r, one, report, o.verbose, label);
   report.by_joint[{std::string(sim::to_string(it.joint)), condition}].add(one);
   // Multi-pass is configured, not classified (a pass sequence is a process choice: docs/vision.md).
-  if (o.classify && *family != vision::JointType::multi_pass)
-    classify(rs.scene, f, std::string(vision::to_string(*family)), seam_visible(f.truth), label, o.verbose, report);
+  if (o.classify && *family != vision::JointType::multi_pass) {
+    const bool readable = seam_visible(f.truth) && r.ok() && (r.seam.uv - f.truth.seam_point.pixel).norm() <= 1.0;
+    classify(rs.scene, f, std::string(vision::to_string(*family)), seam_visible(f.truth), readable, label, o.verbose,
+             report);
+  }
   if (!it.disturbed) return;
   report.by_fwhm[bin(rs.draw.fwhm_px, {5, 8, 12.01}, "px")].add(one);
   report.by_tilt[bin(std::abs(rs.draw.tilt_deg), {5, 10, 15.01}, "deg")].add(one);
@@ -274,7 +287,10 @@ void EvalReport::add(const EvalReport& o) {
   for (const auto& [k, c] : o.classification) {
     auto& m = classification[k];
     m.frames += c.frames, m.right += c.right, m.wrong += c.wrong, m.refused += c.refused;
+    m.readable += c.readable, m.readable_right += c.readable_right, m.readable_wrong += c.readable_wrong;
+    m.readable_refused += c.readable_refused;
   }
+  for (const auto& [k, n] : o.confusion) confusion[k] += n;
   centre_line.add(o.centre_line);
   for (const auto& [k, c] : o.confidence) {
     confidence[k].first += c.first;
@@ -383,6 +399,28 @@ void print_markdown(const EvalReport& rep, std::FILE* out) {
     }
     std::fprintf(out, "| all | %d | %.1f %% | %.1f %% | %.1f %% |\n", total.frames, 100.0 * total.right / total.frames,
                  100.0 * total.wrong / total.frames, 100.0 * total.refused / total.frames);
+    std::fprintf(out,
+                 "\nThe classifier's own error: visible seams the true family's locator reads ok within 1 px:\n\n"
+                 "| family | frames | named right | named wrong | refused |\n|---|---|---|---|---|\n");
+    Classification t2;
+    for (const auto& [k, c] : rep.classification) {
+      if (c.readable == 0) continue;
+      std::fprintf(out, "| %s | %d | %.1f %% | %.1f %% | %.1f %% |\n", k.c_str(), c.readable,
+                   100.0 * c.readable_right / c.readable, 100.0 * c.readable_wrong / c.readable,
+                   100.0 * c.readable_refused / c.readable);
+      t2.readable += c.readable, t2.readable_right += c.readable_right, t2.readable_wrong += c.readable_wrong;
+      t2.readable_refused += c.readable_refused;
+    }
+    if (t2.readable > 0)
+      std::fprintf(out, "| all | %d | %.1f %% | %.1f %% | %.1f %% |\n", t2.readable,
+                   100.0 * t2.readable_right / t2.readable, 100.0 * t2.readable_wrong / t2.readable,
+                   100.0 * t2.readable_refused / t2.readable);
+    if (!rep.confusion.empty()) {
+      std::fprintf(out, "\nNamed wrong (truth -> named: frames):");
+      for (const auto& [k, n] : rep.confusion)
+        std::fprintf(out, " %s -> %s: %d;", k.first.c_str(), k.second.c_str(), n);
+      std::fprintf(out, "\n");
+    }
   }
   std::fprintf(out,
                "\nSeam confidence against error (ok frames with a visible seam):\n\n"

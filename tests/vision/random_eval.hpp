@@ -60,6 +60,9 @@ struct Score {
 // `joint: auto` on one family's frames (visible seams; a negative's every frame).
 struct Classification {
   int frames = 0, right = 0, wrong = 0, refused = 0;  // wrong: ok as another family (negatives: ok at all)
+  // The classifier's own error: visible seams that the true family's locator reads ok
+  // within 1 px (a frame no locator reads cannot be named right).
+  int readable = 0, readable_right = 0, readable_wrong = 0, readable_refused = 0;
 };
 
 struct EvalReport {
@@ -73,7 +76,8 @@ struct EvalReport {
   std::map<std::pair<std::string, std::string>, Score> negatives;
   // Scenes of a family the extractor does not read.
   std::map<std::string, int> unsupported;
-  std::map<std::string, Classification> classification;  // by the truth's family ("none": negatives)
+  std::map<std::string, Classification> classification;          // by the truth's family ("none": negatives)
+  std::map<std::pair<std::string, std::string>, int> confusion;  // (truth, named) where they differ and auto is ok
   // Calibration of the seam confidence: per decile of confidence, ok frames and those within 1 px.
   std::map<int, std::pair<int, int>> confidence;
   CentreLineReport centre_line;  // with EvalOptions::centre_line
