@@ -1,6 +1,7 @@
 #include "seamtrack/vision/joint_classifier.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "seamtrack/vision/corner_fit.hpp"
 
@@ -15,6 +16,7 @@ constexpr double kPiecePenalty = 0.01;
 constexpr double kMargin = 0.03;
 // Readings whose seam points are this close agree (px).
 constexpr double kSameSeamPx = 2.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 JointClassifier::JointClassifier(const VisionSettings& config, int width, Factory make)
@@ -35,7 +37,8 @@ void JointClassifier::restore(const Reading& r, FrameResult& out) noexcept {
 }
 
 bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept {
-  int best = -1;
+  // Every family's validated reading; the stretch of stripe they span together.
+  double lo = kInf, hi = -kInf;
   for (std::size_t i = 0; i < kFamilies.size(); ++i) {
     Reading& r = readings_[i];
     r.score = -1;
@@ -43,11 +46,24 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
     out.status = Status::ok;
     out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
     if (!locators_[i]->locate(in, out) || !validator_.check(in, kFamilies[i], out)) continue;
-    double breaks[kMaxFeatures + 1];
-    const int n = feature_breaks(out, breaks);
-    const Explanation ex = explainer_.explain(in.measured, breaks, n, window_px_);
-    r.score = ex.fraction - kPiecePenalty * std::max(0, ex.pieces - 2);
+    r.break_count = feature_breaks(out, r.breaks.data());
     save(out, r);
+    r.score = 0;
+    lo = std::min(lo, r.breaks[0] - window_px_);
+    hi = std::max(hi, r.breaks[static_cast<std::size_t>(r.break_count - 1)] + window_px_);
+  }
+  // Each reading scored over that same stretch: a reading elsewhere on the stripe must
+  // also explain the other's joint with its straight pieces, and points a reading leaves
+  // out (next to its breaks) count against it.
+  const double* u = in.measured.u.data();
+  const double* e = u + in.measured.size;
+  const auto total = static_cast<double>(std::upper_bound(u, e, hi) - std::lower_bound(u, e, lo));
+  int best = -1;
+  for (std::size_t i = 0; i < kFamilies.size(); ++i) {
+    Reading& r = readings_[i];
+    if (r.score < 0) continue;
+    const Explanation ex = explainer_.explain_between(in.measured, r.breaks.data(), r.break_count, lo, hi);
+    r.score = (total > 0 ? ex.fraction * ex.points / total : 0.0) - kPiecePenalty * std::max(0, ex.pieces - 2);
     if (best < 0 || r.score > readings_[static_cast<std::size_t>(best)].score) best = static_cast<int>(i);
   }
   out.feature_count = 0;

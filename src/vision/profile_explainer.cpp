@@ -22,15 +22,26 @@ ProfileExplainer::ProfileExplainer(const FeatureSettings& config, int width) : c
 
 Explanation ProfileExplainer::explain(const Polyline& measured, const double* breaks_u, int count,
                                       double window) noexcept {
+  if (count <= 0) return {};
+  return run(measured, breaks_u, count, breaks_u[0] - window, std::nan(""), window);
+}
+
+Explanation ProfileExplainer::explain_between(const Polyline& measured, const double* breaks_u, int count, double lo_u,
+                                              double hi_u) noexcept {
+  return run(measured, breaks_u, count, lo_u, hi_u, 0);
+}
+
+Explanation ProfileExplainer::run(const Polyline& measured, const double* breaks_u, int count, double lo_u, double hi_u,
+                                  double window) noexcept {
   Explanation ex;
   if (count <= 0 || measured.size == 0) return ex;
   const double excl = cfg_.corner_exclusion_px;
   double b[kMaxBreaks + 2];
   int n = 0;
-  b[n++] = breaks_u[0] - window;
+  b[n++] = lo_u;
   for (int i = 0; i < count && n < kMaxBreaks + 1; ++i)
     if (breaks_u[i] > b[n - 1] + 2 * excl) b[n++] = breaks_u[i];
-  b[n] = b[n - 1] + window;
+  b[n] = std::isnan(hi_u) ? b[n - 1] + window : hi_u;
   const double* u = measured.u.data();
   const double* v = measured.v.data();
   const double* e = u + measured.size;

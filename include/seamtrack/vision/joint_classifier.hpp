@@ -1,9 +1,10 @@
 // `vision.joint: auto`: which family of the catalogue the stripe shows, or none. Every
 // family's locator reads the same candidates; each reading that passes the validator is
-// scored by how much of the stripe around it (the locators' fit window on each side)
-// the family's straight pieces explain, less a little per piece (a richer model
-// explains more of anything); the best wins by a margin, else the frame is refused
-// (docs/vision.md "Automatic classification").
+// scored over the one stretch of stripe all of them span (the locators' fit window on
+// each side of every reading's features) by the share of its points the family's
+// straight pieces explain, less a little per piece (a richer model explains more of
+// anything); the best wins by a margin, else the frame is refused (docs/vision.md
+// "Automatic classification").
 #pragma once
 
 #include <array>
@@ -37,7 +38,9 @@ private:
     std::size_t feature_count = 0;
     Feature seam{};
     double gap_mm = kNaN, width_mm = kNaN, mismatch_mm = kNaN, area_mm2 = kNaN;
-    double score = 0;
+    std::array<double, kMaxFeatures + 1> breaks{};  // feature_breaks()
+    int break_count = 0;
+    double score = 0;  // < 0: no reading
   };
   static void save(const FrameResult& out, Reading& r) noexcept;
   static void restore(const Reading& r, FrameResult& out) noexcept;

@@ -36,8 +36,16 @@ public:
   // breaks_u: the features' u, ascending (closer ones are merged); the pieces run from
   // window px before the first to window px after the last.
   Explanation explain(const Polyline& measured, const double* breaks_u, int count, double window) noexcept;
+  // The same with the pieces running from lo_u to hi_u (the classifier compares every
+  // family's reading over one stretch of stripe).
+  Explanation explain_between(const Polyline& measured, const double* breaks_u, int count, double lo_u,
+                              double hi_u) noexcept;
 
 private:
+  // hi_u NaN: window px after the last break kept.
+  Explanation run(const Polyline& measured, const double* breaks_u, int count, double lo_u, double hi_u,
+                  double window) noexcept;
+
   FeatureSettings cfg_;
   std::vector<std::uint8_t> inliers_;  // RANSAC's
 };
