@@ -71,3 +71,20 @@ TEST(RandomScenes, FewFalseOk) {
   EXPECT_GT(detected, 0);
   EXPECT_LE(false_ok, 3);
 }
+
+// `joint: auto` on the tuning set's first scenes: where the true family's locator reads
+// the seam within 1 px, the classifier names that family (the classifier's own error,
+// apart from the locators' refusals) and never another.
+TEST(RandomScenes, AutoNamesTheFamilyItsLocatorReads) {
+  test::EvalOptions o;
+  o.set_seed = test::kTuningSeed;
+  o.per_family = kScenesPerJoint;
+  const test::EvalReport r = test::evaluate(o);
+  test::Classification all;
+  for (const auto& [family, c] : r.classification) {
+    all.readable += c.readable, all.readable_right += c.readable_right, all.readable_wrong += c.readable_wrong;
+    EXPECT_EQ(c.readable_wrong, 0) << family << ": auto named another family on a frame its locator reads";
+  }
+  ASSERT_GT(all.readable, 0);
+  EXPECT_GE(all.readable_right, 0.97 * all.readable);
+}
