@@ -12,6 +12,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "seamtrack/sim/renderer.hpp"
 #include "seamtrack/sim/scene.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 
