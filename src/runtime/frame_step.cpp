@@ -58,6 +58,7 @@ void FrameStep::set_live(const LiveSettings& live) noexcept {
 void FrameStep::begin_teach() noexcept {
   ++events_.teach;
   teach_count_ = 0;
+  teach_joint_ = vision::JointType::none;
   teach_sum_.setZero();
 }
 
@@ -80,6 +81,14 @@ FrameOutcome FrameStep::decide(const FrameInput& in) noexcept {
     out.decision = FrameDecision::teaching;
     if (!in.feature) return out;
     const geometry::Vec2& uv = in.pixel;
+    // Every teach frame names one family (joint: auto): a start read as two is no stable feature.
+    if (in.joint != vision::JointType::none) {
+      if (teach_joint_ != vision::JointType::none && in.joint != teach_joint_) {
+        out.decision = FrameDecision::teach_failed;
+        return out;
+      }
+      teach_joint_ = in.joint;
+    }
     if (teach_count_ == 0) teach_min_ = teach_max_ = uv;
     teach_min_ = teach_min_.cwiseMin(uv);
     teach_max_ = teach_max_.cwiseMax(uv);

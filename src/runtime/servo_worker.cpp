@@ -126,6 +126,7 @@ void ServoWorker::apply(OperatorCommand c, std::int64_t now) noexcept {
   switch (c) {
     case OperatorCommand::teach:
       step_.begin_teach();
+      pipeline_.fix_joint(vision::JointType::none);  // joint: auto classifies the teach frames
       transition(TrackerState::teach, StateReason::operator_request, now);
       break;
     case OperatorCommand::start:
@@ -173,6 +174,7 @@ void ServoWorker::frame(const capture::FrameView& d, std::int64_t now, FrameReco
   (in.feature ? features_found_ : features_missing_).fetch_add(1, std::memory_order_relaxed);
   if (in.feature) {
     in.pixel = result_.seam.uv;
+    in.joint = result_.joint;
     in.point_e = config_.sensor.hand_eye * result_.seam.xyz;
   }
   in.have_pose = robot_.have_pose;
@@ -197,6 +199,7 @@ void ServoWorker::frame(const capture::FrameView& d, std::int64_t now, FrameReco
       desired_u_.store(px.x(), std::memory_order_relaxed);
       desired_v_.store(px.y(), std::memory_order_relaxed);
       taught_.store(true, std::memory_order_release);
+      pipeline_.fix_joint(step_.taught_joint());  // joint: auto reads the pass as the family taught
       log_.info("taught desired image point ({}, {})", px.x(), px.y());
       transition(TrackerState::idle, StateReason::taught, now);
       return;

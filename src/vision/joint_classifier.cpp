@@ -1,7 +1,9 @@
 #include "seamtrack/vision/joint_classifier.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "seamtrack/vision/corner_fit.hpp"
 
@@ -17,6 +19,25 @@ constexpr double kMargin = 0.03;
 // Readings whose seam points are this close agree (px).
 constexpr double kSameSeamPx = 2.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A lap's plates are parallel: one whose plates bend by more than this (3-D, deg) is a
+// fillet's or an outside corner's step (a root gap, a corner's edge) when such a reading
+// exists. Only a fallback, since real laps read with a placeholder calibration bend by
+// up to 44 deg (simulated fillets and outside corners bend by 30 deg or more).
+constexpr double kMaxLapBendDeg = 20;
+constexpr double kProbeAlongPx = 50;  // along a plate's line for its 3-D direction
+
+// The 3-D angle between the first and last plates of the explanation, deg (0 when
+// they do not triangulate).
+double plate_bend_deg(const geometry::SensorModel& sensor, const Explanation& ex) noexcept {
+  const auto a0 = sensor.pixel_to_camera(ex.first.at(-kProbeAlongPx)),
+             a1 = sensor.pixel_to_camera(ex.first.at(kProbeAlongPx));
+  const auto b0 = sensor.pixel_to_camera(ex.last.at(-kProbeAlongPx)),
+             b1 = sensor.pixel_to_camera(ex.last.at(kProbeAlongPx));
+  if (!a0 || !a1 || !b0 || !b1) return 0;
+  const geometry::Vec3 a = a1.point - a0.point, b = b1.point - b0.point;
+  const double n = a.norm() * b.norm();
+  return n > 0 ? std::acos(std::clamp(a.dot(b) / n, -1.0, 1.0)) * 180 / std::numbers::pi : 0.0;
+}
 }  // namespace
 
 JointClassifier::JointClassifier(const VisionSettings& config, int width, Factory make)
@@ -36,12 +57,20 @@ void JointClassifier::restore(const Reading& r, FrameResult& out) noexcept {
   out.gap_mm = r.gap_mm, out.width_mm = r.width_mm, out.mismatch_mm = r.mismatch_mm, out.area_mm2 = r.area_mm2;
 }
 
+void JointClassifier::fix(JointType family) noexcept {
+  fixed_ = -1;
+  for (std::size_t i = 0; i < kFamilies.size(); ++i)
+    if (kFamilies[i] == family) fixed_ = static_cast<int>(i);
+}
+
 bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept {
   // Every family's validated reading; the stretch of stripe they span together.
   double lo = kInf, hi = -kInf;
+  bool any_firm = false;
   for (std::size_t i = 0; i < kFamilies.size(); ++i) {
     Reading& r = readings_[i];
     r.score = -1;
+    if (fixed_ >= 0 && static_cast<int>(i) != fixed_) continue;
     out.feature_count = 0;
     out.status = Status::ok;
     out.gap_mm = out.width_mm = out.mismatch_mm = out.area_mm2 = kNaN;
@@ -49,6 +78,9 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
     r.break_count = feature_breaks(out, r.breaks.data());
     save(out, r);
     r.score = 0;
+    r.fallback = kFamilies[i] == JointType::lap && validator_.explanation().both_sides &&
+                 plate_bend_deg(in.sensor, validator_.explanation()) > kMaxLapBendDeg;
+    any_firm = any_firm || !r.fallback;
     lo = std::min(lo, r.breaks[0] - window_px_);
     hi = std::max(hi, r.breaks[static_cast<std::size_t>(r.break_count - 1)] + window_px_);
   }
@@ -61,6 +93,7 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
   int best = -1;
   for (std::size_t i = 0; i < kFamilies.size(); ++i) {
     Reading& r = readings_[i];
+    if (r.score >= 0 && r.fallback && any_firm) r.score = -1;
     if (r.score < 0) continue;
     const Explanation ex = explainer_.explain_between(in.measured, r.breaks.data(), r.break_count, lo, hi);
     r.score = (total > 0 ? ex.fraction * ex.points / total : 0.0) - kPiecePenalty * std::max(0, ex.pieces - 2);

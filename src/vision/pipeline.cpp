@@ -74,6 +74,7 @@ Pipeline::Pipeline(const VisionSettings& vision, const geometry::SensorSettings&
   if (first == VisionMethod::automatic)
     first = cfg_.joint == JointType::multi_pass ? VisionMethod::geometric_centre : VisionMethod::second_difference;
   methods_[method_count_++] = make_method(first, cfg_, width_, height_);
+  if (cfg_.joint == JointType::automatic) classifier_ = dynamic_cast<JointClassifier*>(methods_[0].locator.get());
   // auto: a V-groove the corner method could not read may still have a clear groove area.
   if (cfg_.method == VisionMethod::automatic && cfg_.joint == JointType::v_groove)
     methods_[method_count_++] = make_method(VisionMethod::geometric_centre, cfg_, width_, height_);
@@ -83,6 +84,10 @@ FrameResult Pipeline::make_result() const {
   FrameResult r;
   r.centre.resize(width_);
   return r;
+}
+
+void Pipeline::fix_joint(JointType family) noexcept {
+  if (classifier_) classifier_->fix(family);
 }
 
 void Pipeline::reset() noexcept {

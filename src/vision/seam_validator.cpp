@@ -194,17 +194,6 @@ const char* SeamValidator::lap_implausible(const LocatorInput& in, const FrameRe
   if (!e || !r) return "lap: the features do not triangulate";
   if ((root->uv - edge->uv).norm() < kMinStepPx || r.point.norm() <= e.point.norm())
     return "lap: no step from the edge down to the root";
-  // Parallel plates: a fillet with a root gap or an outside corner shows the same step
-  // between two plates at an angle.
-  const auto direction = [&](const Line2& line, Vec3& d) {
-    const auto p = in.sensor.pixel_to_camera(line.at(-kProbePx)), q = in.sensor.pixel_to_camera(line.at(kProbePx));
-    if (p && q) d = q.point - p.point;
-    return p && q;
-  };
-  Vec3 df, dl;
-  if (!direction(explanation_.first, df) || !direction(explanation_.last, dl))
-    return "lap: the plates do not triangulate";
-  if (degrees(df, dl) > kMaxButtBend) return "lap: the plates are not parallel (a fillet or a corner)";
   // The upper plate is the piece the edge ends (the root may lie on either side of it in u).
   const bool upper_left =
       std::abs(explanation_.first.distance(edge->uv)) <= std::abs(explanation_.last.distance(edge->uv));

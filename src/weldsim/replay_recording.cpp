@@ -73,6 +73,7 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
         ++reprocessed;
         fin.feature = result.ok();
         fin.pixel = fin.feature ? result.seam.uv : geometry::Vec2::Zero();
+        fin.joint = fin.feature ? result.joint : vision::JointType::none;
         fin.point_e = fin.feature ? geometry::Vec3(cfg.sensor.hand_eye * result.seam.xyz) : geometry::Vec3::Zero();
         if (fin.feature && rec.feature) max_px = std::max(max_px, (fin.pixel - rec.pixel).norm());
       }
@@ -96,11 +97,12 @@ json replay_recording(const config::Config& cfg, const std::string& dir, const s
       }
       recorded_live = *l;
     }
-    if (rec.events.teach != applied.teach) step.begin_teach();
+    if (rec.events.teach != applied.teach) step.begin_teach(), pipeline.fix_joint(vision::JointType::none);
     if (rec.events.track != applied.track) step.begin_tracking(rec.events.reset != applied.reset);
     applied = rec.events;
 
     const FrameOutcome o = step.decide(fin);
+    if (o.decision == FrameDecision::taught) pipeline.fix_joint(step.taught_joint());  // as the daemon does
     FrameRecord rep = rec;  // the recorded frame and robot state; feature and decision replayed
     step.record(fin, o, rep);
     stepped += o.stepped;

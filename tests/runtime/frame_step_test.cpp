@@ -30,5 +30,40 @@ TEST(FramePeriod, LiveSettingsCarryItWithTheControlSection) {
   EXPECT_DOUBLE_EQ(b.limits.max_step_mm, 0.3);
 }
 
+// joint: auto at teach time: the family the teach frames name is kept for the pass;
+// a start read as two families is no stable feature.
+TEST(Teach, TheTeachFramesFamilyIsKept) {
+  config::Config c;
+  c.control.teach_frames = 3;
+  FrameStep s(c);
+  s.begin_teach();
+  FrameInput in;
+  in.state = TrackerState::teach;
+  in.feature = true;
+  in.pixel = {400, 300};
+  in.joint = vision::JointType::fillet;
+  EXPECT_EQ(s.decide(in).decision, FrameDecision::teaching);
+  EXPECT_EQ(s.decide(in).decision, FrameDecision::teaching);
+  EXPECT_EQ(s.decide(in).decision, FrameDecision::taught);
+  EXPECT_EQ(s.taught_joint(), vision::JointType::fillet);
+  s.begin_teach();
+  EXPECT_EQ(s.taught_joint(), vision::JointType::none);
+}
+
+TEST(Teach, FailsWhenTheTeachFramesNameTwoFamilies) {
+  config::Config c;
+  c.control.teach_frames = 3;
+  FrameStep s(c);
+  s.begin_teach();
+  FrameInput in;
+  in.state = TrackerState::teach;
+  in.feature = true;
+  in.pixel = {400, 300};
+  in.joint = vision::JointType::fillet;
+  EXPECT_EQ(s.decide(in).decision, FrameDecision::teaching);
+  in.joint = vision::JointType::lap;
+  EXPECT_EQ(s.decide(in).decision, FrameDecision::teach_failed);
+}
+
 }  // namespace
 }  // namespace seamtrack::runtime

@@ -151,3 +151,34 @@ TEST(Validity, OkMeansRightAndAutoNamesTheFamily) {
 }
 
 }  // namespace
+
+// joint: auto fixed to a family (seamd's teach): only that family is read until
+// fix_joint(none) classifies again.
+TEST(Validity, AutoFixedToTheTaughtFamilyReadsOnlyIt) {
+  const sim::Scene scene = sim::load_scene(SEAMTRACK_SOURCE_DIR "/config/scenes/fillet.yaml");
+  sim::Renderer renderer(scene);
+  sim::GroundTruth gt = renderer.make_ground_truth();
+  vision::VisionSettings vc;
+  vc.joint = JointType::automatic;
+  vision::Pipeline pipeline(vc, scene.sensor);
+  vision::FrameResult r = pipeline.make_result();
+  cv::Mat frame(renderer.height(), renderer.width(), CV_8UC1);
+  renderer.render_frame(0, {frame.data, frame.cols, frame.rows, static_cast<std::ptrdiff_t>(frame.step)}, gt);
+  const auto read = [&](JointType fixed) {
+    pipeline.fix_joint(fixed);
+    pipeline.reset();
+    pipeline.process(frame, r);
+  };
+  read(JointType::none);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(r.joint, JointType::fillet);
+  read(JointType::fillet);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(r.joint, JointType::fillet);
+  read(JointType::butt);
+  EXPECT_FALSE(r.ok() && r.joint != JointType::butt) << "a fixed family reads as another";
+  EXPECT_FALSE(r.ok()) << "a fillet read as a butt";
+  read(JointType::none);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(r.joint, JointType::fillet);
+}

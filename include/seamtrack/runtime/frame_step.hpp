@@ -14,6 +14,7 @@
 #include "seamtrack/control/hybrid_servo.hpp"
 #include "seamtrack/control/safety.hpp"
 #include "seamtrack/runtime/tracker_state.hpp"
+#include "seamtrack/vision/settings.hpp"
 
 namespace seamtrack::config {
 struct Config;
@@ -55,6 +56,7 @@ struct FrameInput {
   geometry::Vec3 point_e = geometry::Vec3::Zero();  // end-effector frame, mm
   bool have_pose = false;
   geometry::Pose w_T_e = geometry::Pose::Identity();  // the robot's last reported pose
+  vision::JointType joint = vision::JointType::none;  // the family read (joint: auto's pick), none: unknown
 };
 
 struct FrameOutcome {
@@ -88,6 +90,9 @@ public:
   const LiveSettings& live() const noexcept { return live_; }
 
   void begin_teach() noexcept;
+  // The family the teach frames named (none when unknown): with joint: auto the pass
+  // is read with it (vision::Pipeline::fix_joint).
+  vision::JointType taught_joint() const noexcept { return teach_joint_; }
   // Start (reset: clear the servo's history and the gate's accumulators) or
   // resume. False, and nothing changes, when no image point is taught.
   bool begin_tracking(bool reset) noexcept;
@@ -108,6 +113,7 @@ private:
   StepEvents events_;
   int missing_ = 0;
   int teach_count_ = 0;
+  vision::JointType teach_joint_ = vision::JointType::none;
   geometry::Vec2 teach_sum_ = geometry::Vec2::Zero(), teach_min_ = geometry::Vec2::Zero(),
                  teach_max_ = geometry::Vec2::Zero();
   geometry::Pose last_pose_ = geometry::Pose::Identity();

@@ -27,6 +27,9 @@ public:
   // out.joint: the family picked, or none (status no_features). Validated: the
   // pipeline does not check the reading again.
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
+  // From now on read only `family` (a pass's, fixed at teach time), or every family
+  // again with none (or a family the classifier does not try).
+  void fix(JointType family) noexcept;
 
   // The families tried, in order of simplicity (a tie goes to the earlier).
   static constexpr std::array kFamilies{JointType::fillet, JointType::outside_corner, JointType::butt,
@@ -40,7 +43,8 @@ private:
     double gap_mm = kNaN, width_mm = kNaN, mismatch_mm = kNaN, area_mm2 = kNaN;
     std::array<double, kMaxFeatures + 1> breaks{};  // feature_breaks()
     int break_count = 0;
-    double score = 0;  // < 0: no reading
+    double score = 0;       // < 0: no reading
+    bool fallback = false;  // counts only when no other reading does
   };
   static void save(const FrameResult& out, Reading& r) noexcept;
   static void restore(const Reading& r, FrameResult& out) noexcept;
@@ -50,6 +54,7 @@ private:
   SeamValidator validator_;
   ProfileExplainer explainer_;  // the score: over the locators' whole fit window
   double window_px_;
+  int fixed_ = -1;  // fix(): the index in kFamilies, -1 none
 };
 
 }  // namespace seamtrack::vision

@@ -32,6 +32,8 @@ class Mat;
 
 namespace seamtrack::vision {
 
+class JointClassifier;
+
 // A view of an 8-bit single-channel cv::Mat (empty view for other types).
 common::ImageView view_of(const cv::Mat& m) noexcept;
 
@@ -46,6 +48,9 @@ public:
   void process(const common::ImageView& frame, FrameResult& out) noexcept;
   void process(const cv::Mat& frame, FrameResult& out) noexcept;
   void reset() noexcept;
+  // joint: auto: read only `family` from now on (the family taught at a pass's start),
+  // or classify every frame again with none. No effect with a configured joint.
+  void fix_joint(JointType family) noexcept;
 
   const VisionSettings& config() const noexcept { return cfg_; }
   int width() const noexcept { return width_; }
@@ -74,6 +79,7 @@ private:
   CentreLineExtractor centre_line_;
   // Tried in order: `auto` on a V-groove falls back to the geometric centre.
   std::array<Method, 2> methods_;
+  JointClassifier* classifier_ = nullptr;  // methods_[0]'s locator with joint: auto
   std::size_t method_count_ = 0;
   CornerCandidates candidates_;
   SeamValidator validator_;
