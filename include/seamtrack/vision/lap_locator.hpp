@@ -3,8 +3,11 @@
 // step face unseen), a pair of opposite turning points (the face seen) or a small step
 // between nearly parallel lines (a thin sheet). The upper plate is the piece on the
 // camera's side of the other; its edge ends the upper piece. The root, the inner
-// corner: the face's line on the lower plate where the face is seen, else the edge's
-// foot on the lower plate (a square edge). Refused: a stripe that steps back to the
+// corner: the face's line (read row by row) on the lower plate where light is found on
+// the face; else from the edge and the view: the edge's foot on the lower plate where
+// the lines pin it within a pixel or the edge is declared square
+// (features.lap_square_edge), else refused. Refused besides: plates far from parallel,
+// an edge too far along the plate for a step face, a stripe that steps back to the
 // lower surface beyond the upper piece (a raised block has two steps), a root off the
 // stripe.
 #pragma once
