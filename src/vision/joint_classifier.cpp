@@ -67,6 +67,7 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
   // Every family's validated reading; the stretch of stripe they span together.
   double lo = kInf, hi = -kInf;
   bool any_firm = false;
+  int readings = 0;
   for (std::size_t i = 0; i < kFamilies.size(); ++i) {
     Reading& r = readings_[i];
     r.score = -1;
@@ -81,6 +82,7 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
     r.fallback = kFamilies[i] == JointType::lap && validator_.explanation().both_sides &&
                  plate_bend_deg(in.sensor, validator_.explanation()) > kMaxLapBendDeg;
     any_firm = any_firm || !r.fallback;
+    ++readings;
     lo = std::min(lo, r.breaks[0] - window_px_);
     hi = std::max(hi, r.breaks[static_cast<std::size_t>(r.break_count - 1)] + window_px_);
   }
@@ -95,6 +97,10 @@ bool JointClassifier::locate(const LocatorInput& in, FrameResult& out) noexcept 
     Reading& r = readings_[i];
     if (r.score >= 0 && r.fallback && any_firm) r.score = -1;
     if (r.score < 0) continue;
+    if (readings == 1) {  // nothing to compare with
+      best = static_cast<int>(i);
+      break;
+    }
     const Explanation ex = explainer_.explain_between(in.measured, r.breaks.data(), r.break_count, lo, hi);
     r.score = (total > 0 ? ex.fraction * ex.points / total : 0.0) - kPiecePenalty * std::max(0, ex.pieces - 2);
     if (best < 0 || r.score > readings_[static_cast<std::size_t>(best)].score) best = static_cast<int>(i);
