@@ -20,6 +20,7 @@ LiveSettings retuned() {
   s.servo.capture_mm = 7;
   s.servo.path_gate_mm = 1.5;
   s.servo.path_reacquire_mm = 12;
+  s.servo.path_smoothing_mm = 2;
   s.limits.max_step_mm = 1.25;
   s.limits.max_step_deg = 0.3;
   s.limits.max_step_correction_mm = 0.05;
