@@ -106,7 +106,7 @@ double butt_median(double* x, int n) noexcept {
 // the half-light end beyond it). nullopt when no wall is seen.
 std::optional<Vec2> wall_corner(const common::ImageView& f, const Line2& line, const Vec2& end, int dir, int far,
                                 const StripeBand& band, double need) noexcept {
-  constexpr int kWallRows = 12, kWallSpan = 24;
+  constexpr int kWallRows = 12, kWallSpan = 24, kWallStartRows = 3;
   double us[kWallSpan], rs[kWallSpan];
   int n = 0;
   const int reach = 2 * band.off;
@@ -119,7 +119,10 @@ std::optional<Vec2> wall_corner(const common::ImageView& f, const Line2& line, c
     double best = need;
     for (int c = c0; c <= c1; ++c)
       if (const double y = (f.at(r, c - 1) + 2.0 * f.at(r, c) + f.at(r, c + 1)) / 4; y > best) best = y, at = c;
-    if (at >= 0) us[n] = at, rs[n] = r, ++n;
+    if (at >= 0)
+      us[n] = at, rs[n] = r, ++n;
+    else if (k < kWallStartRows)
+      return std::nullopt;  // the wall starts at the end
   }
   if (n < kWallRows) return std::nullopt;
   // u = a + b r by least squares; steep (|b| < 1) and tight.
@@ -140,8 +143,9 @@ std::optional<Vec2> wall_corner(const common::ImageView& f, const Line2& line, c
   const double den = 1 - b * slope;
   if (std::abs(den) < 1e-6) return std::nullopt;
   const double u = (a + b * (q0.y() - slope * end.x())) / den;
-  // Behind the half-light end (the wall's light holds it beyond the corner), near it.
-  if (dir * (end.x() - u) < 0 || std::abs(end.x() - u) > reach) return std::nullopt;
+  // Behind the half-light end (the wall's light holds it beyond the corner), within the
+  // stripe's reach of it.
+  if (dir * (end.x() - u) < 0 || std::abs(end.x() - u) > band.off) return std::nullopt;
   return on_line(line, u);
 }
 }  // namespace
