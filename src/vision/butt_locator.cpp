@@ -234,7 +234,7 @@ bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, con
 // stripe's band light along its centres, below kDarkLineShare of the light around it,
 // at most kMaxDarkLinePoints wide; the pieces split around it.
 bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start,
-                                 double& centre) const noexcept {
+                                 double& centre, int skip_from, int skip_to) const noexcept {
   const std::size_t n = in.measured.size;
   if (static_cast<int>(n) < 2 * cfg_.min_segment_points + 1) return false;
   auto light = [&](std::size_t i) {
@@ -243,8 +243,10 @@ bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band,
   };
   std::size_t dip = 0;
   double lowest = 1e300;
+  auto skipped = [&](std::size_t i) { return static_cast<int>(i) >= skip_from && static_cast<int>(i) <= skip_to; };
   for (std::size_t i = uz(cfg_.min_segment_points); i + uz(cfg_.min_segment_points) < n; ++i)
-    if (const double a = light(i); a < lowest) lowest = a, dip = i;
+    if (const double a = light(i); !skipped(i) && a < lowest) lowest = a, dip = i;
+  if (lowest > 1e299) return false;
   // The light around the dip: the median of kDarkLineAround points each side, beyond the line.
   double around[2 * kDarkLineAround];
   int m = 0;
@@ -261,7 +263,8 @@ bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band,
   // elsewhere (beyond twice its reach) is well shallower.
   double other = 1e300;
   for (std::size_t i = uz(cfg_.min_segment_points); i + uz(cfg_.min_segment_points) < n; ++i)
-    if (i + 2 * kMaxDarkLinePoints < dip || i > dip + 2 * kMaxDarkLinePoints) other = std::min(other, light(i));
+    if (!skipped(i) && (i + 2 * kMaxDarkLinePoints < dip || i > dip + 2 * kMaxDarkLinePoints))
+      other = std::min(other, light(i));
   if (other < kDarkLineAlone * lowest || other - lowest < kDarkLineMargin * level) return false;
   // The line: the centres below the level half-way between the dip and its surroundings.
   const double cut = 0.5 * (lowest + level);
@@ -304,7 +307,12 @@ bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   double line_u = 0;
   const StripeBand band = stripe_band(in.frame, in.measured, in.background);
   const bool hole = find_break(in.measured, cfg_, kHolesOnly, le, rs);
-  if (!hole && !find_dark_line(in, band, le, rs, line_u)) return no_features(out, "butt: no gap in the stripe");
+  if (!hole && !find_dark_line(in, band, le, rs, line_u, -1, -1)) return no_features(out, "butt: no gap in the stripe");
+  // A hole and a closed seam's dark line elsewhere: a dropout or dirt beside the joint,
+  // and no telling which one it is.
+  if (int l2 = -1, r2 = -1;
+      hole && find_dark_line(in, band, l2, r2, line_u, le - 2 * kMaxDarkLinePoints, rs + 2 * kMaxDarkLinePoints))
+    return no_features(out, "butt: a hole and a dark line in the stripe (dirt or a dropout beside the joint)");
   if (rival_hole(in.measured, cfg_, le, rs))
     return no_features(out, "butt: more than one gap in the stripe (dirt or a dropout beside the joint)");
   StripePieces p;

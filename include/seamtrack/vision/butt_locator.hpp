@@ -33,8 +33,9 @@ public:
   bool locate(const LocatorInput& in, FrameResult& out) noexcept override;
 
 private:
-  bool find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start,
-                      double& centre) const noexcept;
+  // The centres skip_from..skip_to (a hole's surroundings) are passed over.
+  bool find_dark_line(const LocatorInput& in, const StripeBand& band, int& left_end, int& right_start, double& centre,
+                      int skip_from, int skip_to) const noexcept;
   double plate_peak(const LocatorInput& in, const StripePieces& p) const noexcept;
   bool rises_between(const LocatorInput& in, const StripePieces& p) const noexcept;
   bool lit_through(const LocatorInput& in, const StripePieces& p, const StripeBand& band,
