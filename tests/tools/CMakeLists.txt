@@ -10,7 +10,9 @@ add_test(NAME seamd.Weld COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seamd_weld.sh
 set_tests_properties(seamd.Weld PROPERTIES LABELS "runtime;tsan" TIMEOUT 300)
 add_test(NAME seamd.WeldingScene COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seamd_welding_scene.sh
          ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(seamd.WeldingScene PROPERTIES LABELS "runtime" TIMEOUT 300)
+# Its bound is the controller's accuracy in real time: run alone, so no other test's
+# load on the CPU delays its frames (the test runs without SCHED_FIFO).
+set_tests_properties(seamd.WeldingScene PROPERTIES LABELS "runtime" TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME robot.Cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_cli.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(robot.Cli PROPERTIES LABELS "robot" TIMEOUT 60)
 add_test(NAME seam-calib.Cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seam_calib.sh
