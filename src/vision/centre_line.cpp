@@ -18,8 +18,9 @@ constexpr int kUnderIsland = 5, kUnderIslandOf = 4;  // the stripe found under 4
 constexpr int kRefillPasses = 3;                     // a refilled hole joins its anchors; the next pass reaches further
 // A column cut this many times the stripe's median cut (widened by the local slope) is
 // the stripe run into glare (the arc's glow, a glint beside it): its centre is pulled
-// towards the glare (random scenes: 30-58 px cuts 9 px off beside an 11 px stripe).
-constexpr float kGlareCut = 2.5f;
+// towards the glare (random scenes: 30-58 px cuts 9 px off beside an 11 px stripe; at
+// 2.5 the realistic preset's speckled, ghosted stripe lost right columns).
+constexpr float kGlareCut = 3.5f;
 constexpr int kGlareSlopeColumns = 3;  // the slope from the measured centres this far each side
 }  // namespace
 
