@@ -201,6 +201,37 @@ void CentreLineExtractor::refill_holes(const Source& s, CentreLine& cl) noexcept
     if (lead < first_start - 1) changed |= extrapolate(first_start, std::min(last_end, first_start + kSlopeBase), lead);
     const int tail = std::min(cl.last + 1, last_end + kMaxHole + 1);
     if (tail > last_end + 1) changed |= extrapolate(last_end, std::max(last_start, last_end - kSlopeBase), tail);
+    // The outer anchors' first columns may be a spatter streak they linked into at a kink
+    // (a streak crossing the stripe, brighter than it): the line from further in, across them.
+    const int streak = kIslandFactor * min_chain_points_;
+    if (last_end - first_start > 3 * streak) {
+      int from = first_start + streak, to = last_end - streak;
+      while (from < last_end && cl.state[uz(from)] != CentreState::measured) ++from;
+      while (to > first_start && cl.state[uz(to)] != CentreState::measured) --to;
+      // Only a tail that leaves the line after a hole (a stripe on its line is left as measured).
+      const auto off_line = [&](int at, int inner, int end) {
+        while (inner != at && cl.state[uz(inner)] != CentreState::measured) inner += inner < at ? 1 : -1;
+        if (inner == at) return false;
+        const double slope = (cl.v[uz(at)] - cl.v[uz(inner)]) / static_cast<double>(at - inner);
+        int off = 0, all = 0, holes = 0;
+        for (int k = std::min(at, end); k <= std::max(at, end); ++k) {
+          if (k == at) continue;
+          if (cl.state[uz(k)] != CentreState::measured) {
+            ++holes;
+            continue;
+          }
+          ++all;
+          off += std::abs(cl.v[uz(k)] - cl.v[uz(at)] - slope * (k - at)) > jump;
+        }
+        // The streak joins the stripe across a hole where it crosses it; a joint's corner
+        // (a fillet's web off the flange's line) runs on without one.
+        return 2 * off >= all && all > 0 && holes > 0;
+      };
+      const int in_from = std::min(last_end, from + kSlopeBase), in_to = std::max(first_start, to - kSlopeBase);
+      if (off_line(from, in_from, first_start))
+        changed |= extrapolate(from, in_from, std::max(cl.first - 1, from - kMaxHole - 1));
+      if (off_line(to, in_to, last_end)) changed |= extrapolate(to, in_to, std::min(cl.last + 1, to + kMaxHole + 1));
+    }
     if (!changed) return;
   }
 }
