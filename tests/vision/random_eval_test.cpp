@@ -79,13 +79,15 @@ TEST(RandomScenes, FewFalseOk) {
 
 // Disturbed scenes of the tuning set (seed 1) that were once reported ok far from the
 // seam: right within 1 px or refused. A dirt patch on one plate of a butt read as its
-// gap, 167 and 240 px from the joint.
+// gap, 167 and 240 px from the joint; an outside corner read where a spatter streak
+// the stripe's chain had linked into left it, 139 px off.
 TEST(RandomScenes, TuningFramesOnceFarOffAreRightOrRefused) {
   struct Case {
     sim::JointType joint;
     std::uint64_t index;
   };
-  for (const Case c : {Case{sim::JointType::butt, 7000065}, Case{sim::JointType::butt, 7000369}}) {
+  for (const Case c : {Case{sim::JointType::butt, 7000065}, Case{sim::JointType::butt, 7000369},
+                       Case{sim::JointType::outside_corner, 13000022}}) {
     sim::RandomSceneOptions ro;
     ro.joint = c.joint;
     const sim::RandomScene rs = sim::draw_random_scene(1, c.index, ro);
