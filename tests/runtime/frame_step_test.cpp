@@ -32,16 +32,21 @@ TEST(FramePeriod, LiveSettingsCarryItWithTheControlSection) {
 
 // joint: auto at teach time: the family the teach frames name is kept for the pass;
 // a start read as two families is no stable feature.
+FrameInput teach_frame(vision::JointType joint) {
+  FrameInput in;
+  in.state = TrackerState::teach;
+  in.feature = true;
+  in.pixel = {400, 300};
+  in.joint = joint;
+  return in;
+}
+
 TEST(Teach, TheTeachFramesFamilyIsKept) {
   config::Config c;
   c.control.teach_frames = 3;
   FrameStep s(c);
   s.begin_teach();
-  FrameInput in;
-  in.state = TrackerState::teach;
-  in.feature = true;
-  in.pixel = {400, 300};
-  in.joint = vision::JointType::fillet;
+  const FrameInput in = teach_frame(vision::JointType::fillet);
   EXPECT_EQ(s.decide(in).decision, FrameDecision::teaching);
   EXPECT_EQ(s.decide(in).decision, FrameDecision::teaching);
   EXPECT_EQ(s.decide(in).decision, FrameDecision::taught);
@@ -55,14 +60,8 @@ TEST(Teach, FailsWhenTheTeachFramesNameTwoFamilies) {
   c.control.teach_frames = 3;
   FrameStep s(c);
   s.begin_teach();
-  FrameInput in;
-  in.state = TrackerState::teach;
-  in.feature = true;
-  in.pixel = {400, 300};
-  in.joint = vision::JointType::fillet;
-  EXPECT_EQ(s.decide(in).decision, FrameDecision::teaching);
-  in.joint = vision::JointType::lap;
-  EXPECT_EQ(s.decide(in).decision, FrameDecision::teach_failed);
+  EXPECT_EQ(s.decide(teach_frame(vision::JointType::fillet)).decision, FrameDecision::teaching);
+  EXPECT_EQ(s.decide(teach_frame(vision::JointType::lap)).decision, FrameDecision::teach_failed);
 }
 
 }  // namespace
