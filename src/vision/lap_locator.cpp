@@ -37,8 +37,8 @@ constexpr double kFaceRowSpan = 0.4;       // ... over this share of the step's 
 constexpr double kFaceRootSlackPx =
     3;  // the face's corner with the lower plate this close to its stripe's start (+ FWHM/2)
 constexpr double kMaxPlatesAngle = 0.8;  // read: the plates' 3-D lines at most this far from parallel, rad
-constexpr double kMaxFaceSlant = 2.0;     // read: the edge-root distance, at most this many step heights (+ FWHM)
-constexpr double kDefaultFwhmPx = 6;      // stripe_fwhm: when the profile cannot be measured
+constexpr double kMaxFaceSlant = 2.0;    // read: the edge-root distance, at most this many step heights (+ FWHM)
+constexpr double kDefaultFwhmPx = 6;     // stripe_fwhm: when the profile cannot be measured
 }  // namespace
 
 LapLocator::LapLocator(const VisionSettings& config, int width)
