@@ -26,6 +26,13 @@ constexpr double kHiddenFacePx = 8.0;
 // Centres this many between the square plate's end and the root, on neither line: the
 // face is a wall seen, not hidden.
 constexpr int kSeenFacePoints = 3;
+// A seen square face: within this of the square plate's normal (in 3-D), judged from
+// at least kFaceFitPoints such centres spanning kMinFaceSpanMm (fewer, or closer, are
+// stray centres or noise; on tuning scenes V walls read as a face lie 23-87 deg off,
+// bevels' faces within 4 deg).
+constexpr double kMaxFaceTilt = 20 * kRadPerDegree;
+constexpr int kFaceFitPoints = 6;
+constexpr double kMinFaceSpanMm = 1.0;
 // A bevel end this close (mm) to the square plate's shadow on it ends there (on
 // random scenes shadowed ends lie within 0.1 mm of it; the sight line is modelled
 // from the camera centre's foot on the laser plane, the camera's own rays along a
@@ -180,22 +187,35 @@ bool BevelLocator::read(const LocatorInput& in, const CornerCandidate& rc, Frame
   if (!root_px) return false;
   why = "bevel: the root is less than half its depth below the square plate";
   if (sign * (main.distance(*root_px) - main.distance(top)) < 0.5 * root_depth) return false;
-  // A hidden face leaves no stripe between the square plate's end and the root: centres
-  // there on neither the bevel nor the plate are a wall seen (a V's steep wall).
-  if (hidden_face_only) {
+  // The face's centres between the square plate's end and the root, on neither the bevel
+  // nor the plate. A hidden face leaves none (else a V's steep wall is seen); a seen face
+  // is square to the plates (a V's wall is not).
+  {
     const double lo = std::min(top.x(), edge->x()), hi = std::max(top.x(), edge->x());
     const double d_top = sign * main.distance(top), d_root = sign * main.distance(*root_px);
     const double tol = 2 * cfg_.ransac_inlier_px;
     int seen = 0;
+    std::size_t first = 0, last = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 p(u[i], v[i]);
       const double d = (sign * main.distance(p) - d_top) / (d_root - d_top);  // 0 at the top, 1 at the root
       if (p.x() > lo && p.x() < hi && d > 0.25 && d < 0.75 && std::abs(bevel->distance(p)) > tol &&
-          std::abs(top_plate->distance(p)) > tol)
-        ++seen;
+          std::abs(top_plate->distance(p)) > tol) {
+        if (seen++ == 0) first = i;
+        last = i;
+      }
     }
     why = "bevel: the square face is seen (a wall between the plate's end and the root)";
-    if (seen >= kSeenFacePoints) return false;
+    if (hidden_face_only && seen >= kSeenFacePoints) return false;
+    if (seen >= kFaceFitPoints) {
+      const auto f0 = in.sensor.pixel_to_camera(Vec2(u[first], v[first]));
+      const auto f1 = in.sensor.pixel_to_camera(Vec2(u[last], v[last]));
+      why = "bevel: the square face is not square to the plates (a V's wall)";
+      if (!f0 || !f1) return false;
+      const Vec3 fd = f1.point - f0.point;
+      const double len = fd.norm();
+      if (len > kMinFaceSpanMm && std::abs(fd.dot(square.up)) < std::cos(kMaxFaceTilt) * len) return false;
+    }
   }
   // The bevel's end, short of the face when the root is open.
   Vec2 bevel_end = *root_px, face_end = *root_px, seam = *root_px;
