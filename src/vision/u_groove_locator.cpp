@@ -23,6 +23,9 @@ constexpr GrooveLimits kUGrooveLimits{0.5, 50.0, 15 * kRadPerDegree, 100 * kRadP
 // least kMinBottomPoints of them (a 2 mm radius rises 0.3 mm over +-1.1 mm).
 constexpr double kBottomRiseMm = 0.3;
 constexpr int kMinBottomPoints = 5;
+// ... spanning at least this (mm): a 2 mm radius's spans 2.1 mm; a narrower one is a
+// tilted or stepped bottom (high-low), whose deepest point is not the root's middle.
+constexpr double kMinBottomMm = 1.5;
 // The deepest centre is an opening's end (or on the root face below it): within this
 // many centres of it (noise on a flat bottom).
 constexpr std::size_t kOpeningNear = 4;
@@ -179,7 +182,7 @@ bool UGrooveLocator::read(const LocatorInput& in, FrameResult& out, const char*&
     while (lo > 0 && h_[lo - 1] <= h_[kmin] + kBottomRiseMm) --lo;
     while (hi + 1 < m && h_[hi + 1] <= h_[kmin] + kBottomRiseMm) ++hi;
     why = "u-groove: the bottom has too few centres";
-    if (hi - lo + 1 < static_cast<std::size_t>(kMinBottomPoints)) return false;
+    if (hi - lo + 1 < static_cast<std::size_t>(kMinBottomPoints) || x_[hi] - x_[lo] < kMinBottomMm) return false;
     // A hole beside it: part of the bottom is not seen (shadowed, or lost by the centre line).
     why = "u-groove: a hole beside the bottom";
     for (std::size_t k = std::max<std::size_t>(lo, 1); k <= std::min(hi + 1, m - 1); ++k)
