@@ -7,6 +7,7 @@
 #include "seamtrack/vision/groove_root.hpp"
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
+#include "seamtrack/vision/stripe.hpp"
 
 namespace seamtrack::vision {
 
@@ -24,6 +25,17 @@ constexpr GrooveLimits kVGrooveLimits{0.5, 50.0, 15 * kRadPerDegree, 100 * kRadP
 // lie on the walls' lines (V-grooves 0.73-0.99, U-grooves 0.33-0.70 on random scenes;
 // wide stripes round the corners).
 constexpr double kMinWallShare = 0.75;
+
+// A row cut's window: this far either side of the coarse wall (coarse corners lie a
+// few px off the refined ones).
+constexpr int kVRowCutHalfPx = 10;
+// A row's peak at least this far above B (grey levels).
+constexpr float kVRowCutMinAmplitude = 20.0f;
+// An open root's read opening under this share of the high-low is refused (seed 1
+// clean: wrong reads 0.43-0.56 of it, right ones 0.01-0.18 and from 0.66).
+constexpr double kVOpenOverStep = 0.6;
+// Room for the row cuts of both walls beyond one centre per column.
+constexpr std::size_t kVRowCutCapacity = 2048;
 
 // The share of centres on the walls (within two RANSAC inlier widths of lines[1] left
 // of the apex, lines[2] right of it), corners excluded.
@@ -78,13 +90,20 @@ bool closed_root(const geometry::SensorModel& sensor, const Line2& left_plate, c
 // of the four lines between them; the root where the walls end (groove_root.hpp), the
 // seam point the middle of the opening between their ends (3-D), the walls'
 // intersection when they meet.
-bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureSettings& cfg,
+bool from_corners(const LocatorInput& in, CornerRefiner& refiner, WallRowCuts& rows, const FeatureSettings& cfg,
                   const std::array<Vec2, 3>& coarse, FrameResult& out) noexcept {
   Corner corners[3];
   Line2 lines[4];
-  for (int j = 0; j < 3; ++j) corners[j].u = coarse[uz(j)].x(), corners[j].uv = coarse[uz(j)];
-  if (!refiner.refine(in.measured, corners, 3, lines))
-    return no_features(out, "v-groove: a groove side is too short to fit");
+  auto reset = [&] {
+    for (int j = 0; j < 3; ++j) corners[j] = Corner{}, corners[j].u = coarse[uz(j)].x(), corners[j].uv = coarse[uz(j)];
+  };
+  reset();
+  // A steep wall too short in columns to fit: fitted again with its row cuts.
+  if (!refiner.refine(in.measured, corners, 3, lines)) {
+    reset();
+    if (!rows.augment(in, coarse.data(), 3) || !refiner.refine(rows.points(), corners, 3, lines))
+      return no_features(out, "v-groove: a groove side is too short to fit");
+  }
   const Vec2 apex = corners[1].uv;
   const double tol = 2 * cfg.ransac_inlier_px, beyond = 2.0 * cfg.corner_exclusion_px;
   Vec2 ends[2] = {apex, apex}, froms[2] = {apex, apex};
@@ -120,6 +139,10 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
   const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
   if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
   measure_groove(in.sensor, outline, lines[0], in.measured, out);
+  // With high-low the step's hidden face is a hole between the walls too: an opening
+  // no wider than the step could hide does not tell an open root from a closed one.
+  if (!meet && out.gap_mm < kVOpenOverStep * std::abs(out.mismatch_mm))
+    return no_features(out, "v-groove: a root opening narrower than the high-low step hides (open or closed unsure)");
   if (!plausible_measures(out))
     return no_features(out, "v-groove: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)");
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
@@ -131,8 +154,79 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
 
 }  // namespace
 
+WallRowCuts::WallRowCuts(const VisionSettings& config, int width)
+    : stripe_(config.stripe), excl_(config.features.corner_exclusion_px) {
+  const std::size_t cap = static_cast<std::size_t>(width) + kVRowCutCapacity;
+  pts_.u.assign(cap, 0);
+  pts_.v.assign(cap, 0);
+  scratch_.assign(2 * kVRowCutHalfPx + 8, 0);
+  column_.assign(2 * kVRowCutHalfPx + 8, 0);
+  radius_ = gaussian_kernel(config.preprocess.smooth_sigma, taps_);
+}
+
+bool WallRowCuts::augment(const LocatorInput& in, const Vec2* coarse, int count) noexcept {
+  const Polyline& m = in.measured;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < m.size && n < pts_.u.size(); ++i) pts_.u[n] = m.u[i], pts_.v[n] = m.v[i], ++n;
+  const bool crossings = stripe_.centre == StripeCentre::crossings;
+  const auto bg = static_cast<float>(in.background);
+  bool any = false;
+  for (int j = 0; j + 1 < count; ++j) {
+    const Vec2 a = coarse[j], b = coarse[j + 1];
+    const double du = b.x() - a.x(), dv = b.y() - a.y();
+    if (du <= 0) continue;
+    any = true;
+    // Steep: cut along rows (u across v); else along columns (v across u).
+    const bool by_rows = std::abs(dv) > du;
+    const double k = by_rows ? du / dv : dv / du;  // across per along
+    const double a0 = by_rows ? a.y() : a.x(), b0 = by_rows ? b.y() : b.x();
+    const double c0 = by_rows ? a.x() : a.y();
+    const int along_max = by_rows ? in.frame.height - 1 : in.frame.width - 1;
+    const int across_max = by_rows ? in.frame.width - 1 : in.frame.height - 1;
+    // Rows: the far side (+v) of a stripe falling to the right (k > 0) lies at -u.
+    const auto skew = static_cast<float>(!by_rows ? stripe_.skew : (k > 0 ? 1.0 / stripe_.skew : stripe_.skew));
+    const int r0 = static_cast<int>(std::ceil(std::min(a0, b0))), r1 = static_cast<int>(std::floor(std::max(a0, b0)));
+    for (int r = std::max(0, r0); r <= std::min(along_max, r1) && n < pts_.u.size(); ++r) {
+      const double ce = c0 + (r - a0) * k;
+      const double ue = by_rows ? ce : r;
+      // Corners' neighbourhoods are left out of the fits anyway.
+      if (ue <= a.x() + excl_ || ue >= b.x() - excl_) continue;
+      const int lo = std::max(0, static_cast<int>(std::floor(ce)) - kVRowCutHalfPx),
+                hi = std::min(across_max, static_cast<int>(std::ceil(ce)) + kVRowCutHalfPx);
+      if (hi - lo < 4) continue;
+      const auto len = uz(hi - lo + 1);
+      const std::uint8_t* cut = nullptr;
+      if (by_rows) {
+        cut = in.frame.row(r) + lo;
+      } else {
+        for (std::size_t i = 0; i < len; ++i) column_[i] = in.frame.at(lo + static_cast<int>(i), r);
+        cut = column_.data();
+      }
+      std::uint8_t peak = 0;
+      for (std::size_t i = 0; i < len; ++i) peak = std::max(peak, cut[i]);
+      if (static_cast<float>(peak) - bg < kVRowCutMinAmplitude) continue;
+      const float thr = bg + 0.3f * (static_cast<float>(peak) - bg);
+      const ColumnPeak pk =
+          find_column_peak({cut, len}, {cut, len}, thr, bg,
+                           static_cast<float>(crossings ? stripe_.crossing_level : stripe_.centroid_level), hi - lo - 2,
+                           {taps_, uz(2 * radius_ + 1)}, radius_, {scratch_.data(), len},
+                           crossings ? CentreMode::crossings : CentreMode::centroid, skew);
+      // A run reaching the window's end is a plate or the other wall, not this wall's cut.
+      if (!pk.found || pk.too_wide || pk.upper <= 1.0f || pk.lower >= static_cast<float>(len) - 2.0f) continue;
+      const double across = lo + pk.centre;
+      pts_.u[n] = by_rows ? across : r, pts_.v[n] = by_rows ? r : across, ++n;
+    }
+  }
+  pts_.size = n;
+  return any;
+}
+
 VGrooveLocator::VGrooveLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), refiner_(config.features, width), u_groove_(config, width), bevel_(config, width) {}
+    : cfg_(config.features),
+      refiner_(config.features, width + static_cast<int>(kVRowCutCapacity)),  // room for the row cuts
+      rows_(config, width),
+      u_groove_(config, width),
+      bevel_(config, width) {}
 
 bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;
@@ -154,7 +248,8 @@ bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   // A rounded root (U): its turning points lie where the walls bend into the arc.
   const char* why = "";
   if (left >= 0 && right >= 0) {
-    if (from_corners(in, refiner_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out)) return true;
+    if (from_corners(in, refiner_, rows_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out))
+      return true;
     const char* v_why = out.reason;
     out.feature_count = 0;
     if (!u_groove_.read(in, out, why)) {
@@ -224,11 +319,13 @@ int VGrooveLocator::scan_groove_root(const LocatorInput& in) const noexcept {
 }
 
 VGrooveBorderLocator::VGrooveBorderLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), refiner_(config.features, width) {}
+    : cfg_(config.features),
+      refiner_(config.features, width + static_cast<int>(kVRowCutCapacity)),
+      rows_(config, width) {}
 
 bool VGrooveBorderLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;  // b1, bottom, b2, gravity-centre foot
-  return from_corners(in, refiner_, cfg_, {cs.items[0].uv, cs.items[1].uv, cs.items[2].uv}, out);
+  return from_corners(in, refiner_, rows_, cfg_, {cs.items[0].uv, cs.items[1].uv, cs.items[2].uv}, out);
 }
 
 }  // namespace seamtrack::vision

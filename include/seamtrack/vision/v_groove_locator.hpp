@@ -15,6 +15,9 @@
 // the groove bottom refined the same way.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "seamtrack/vision/bevel_locator.hpp"
 #include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/joint_locator.hpp"
@@ -22,6 +25,26 @@
 #include "seamtrack/vision/u_groove_locator.hpp"
 
 namespace seamtrack::vision {
+
+// A steep wall spans few columns but many rows: its centres measured by row cuts,
+// appended to the measured ones, so the wall's line is fitted from enough points.
+class WallRowCuts {
+public:
+  WallRowCuts(const VisionSettings& config, int width);  // allocates
+  // in.measured plus row-cut centres on the steep walls between the coarse corners
+  // (ordered along u); false when no wall is steep.
+  bool augment(const LocatorInput& in, const geometry::Vec2* coarse, int count) noexcept;
+  const Polyline& points() const noexcept { return pts_; }
+
+private:
+  StripeSettings stripe_;
+  int excl_;
+  Polyline pts_;
+  std::vector<float> scratch_;
+  std::vector<std::uint8_t> column_;  // a column cut's pixels
+  float taps_[31] = {};
+  int radius_ = 0;
+};
 
 class VGrooveLocator final : public JointLocator {
 public:
@@ -34,6 +57,7 @@ private:
 
   FeatureSettings cfg_;
   CornerRefiner refiner_;
+  WallRowCuts rows_;
   UGrooveLocator u_groove_;
   BevelLocator bevel_;
 };
@@ -46,6 +70,7 @@ public:
 private:
   FeatureSettings cfg_;
   CornerRefiner refiner_;
+  WallRowCuts rows_;
 };
 
 }  // namespace seamtrack::vision
