@@ -34,6 +34,8 @@ constexpr float kVRowCutMinAmplitude = 20.0f;
 // An open root's read opening under this share of the high-low is refused (seed 1
 // clean: wrong reads 0.43-0.56 of it, right ones 0.01-0.18 and from 0.66).
 constexpr double kVOpenOverStep = 0.6;
+// A groove fitted with cuts: each corner at least this confident (corner_fit.cpp).
+constexpr double kVMinCutCornerConfidence = 0.4;
 // Room for the row cuts of both walls beyond one centre per column.
 constexpr std::size_t kVRowCutCapacity = 2048;
 
@@ -99,10 +101,17 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, WallRowCuts& r
   };
   reset();
   // A steep wall too short in columns to fit: fitted again with its row cuts.
+  const Polyline* fitted = &in.measured;  // the centres the walls were fitted to
   if (!refiner.refine(in.measured, corners, 3, lines)) {
     reset();
     if (!rows.augment(in, coarse.data(), 3) || !refiner.refine(rows.points(), corners, 3, lines))
       return no_features(out, "v-groove: a groove side is too short to fit");
+    fitted = &rows.points();
+    // Cuts fit whatever is near the coarse path: the groove's corners must all sit
+    // where its lines meet, firmly (seed 1: right reads 0.56-0.90, rounded roots 0.00-0.21).
+    for (const Corner& c : corners)
+      if (!c.refined || c.confidence < kVMinCutCornerConfidence)
+        return no_features(out, "v-groove: a groove side is too short to fit");
   }
   const Vec2 apex = corners[1].uv;
   const double tol = 2 * cfg.ransac_inlier_px, beyond = 2.0 * cfg.corner_exclusion_px;
@@ -133,7 +142,7 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, WallRowCuts& r
     seam = *mid;
   }
   // Straight walls: their lines explain the groove's centres (a rounded root's arc does not).
-  if (wall_share(in.measured, lines, corners[0].uv.x(), apex.x(), corners[2].uv.x(), cfg) < kMinWallShare)
+  if (wall_share(*fitted, lines, corners[0].uv.x(), apex.x(), corners[2].uv.x(), cfg) < kMinWallShare)
     return no_features(out, "v-groove: the walls are not straight down to the root (a rounded root)");
   const GrooveOutline outline{corners[0].uv, ends[0], ends[1], corners[2].uv};
   const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
