@@ -31,8 +31,8 @@ constexpr double kMinWallShare = 0.75;
 constexpr int kVRowCutHalfPx = 10;
 // A row's peak at least this far above B (grey levels).
 constexpr float kVRowCutMinAmplitude = 20.0f;
-// An open root's read opening under this share of the high-low is refused (seed 1
-// clean: wrong reads 0.43-0.56 of it, right ones 0.01-0.18 and from 0.66).
+// An open root's read opening under this share of the high-low is read as a closed
+// root (seed 1 clean: wrong open reads 0.43-0.56 of it, right ones from 0.66).
 constexpr double kVOpenOverStep = 0.6;
 // A groove fitted with cuts: each corner at least this confident (corner_fit.cpp).
 constexpr double kVMinCutCornerConfidence = 0.4;
@@ -131,27 +131,31 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, WallRowCuts& r
   // Open only where the stripe shows it: a hole between the walls (the opening, or
   // the high-low step's hidden face); a dim spot on a wall is no opening.
   if (!meet && !hole_between(in.measured, ends[0].x(), ends[1].x())) meet = true;
-  Vec2 seam = apex;
-  if (meet) {
-    if (!closed_root(in.sensor, lines[0], corners[0].uv, apex, corners[2].uv, ends, seam))
-      return no_features(out, "v-groove: the root misses the laser plane");
-  } else {
-    const auto a = in.sensor.pixel_to_camera(ends[0]), b = in.sensor.pixel_to_camera(ends[1]);
-    const auto mid = a && b ? in.sensor.camera_to_pixel(0.5 * (a.point + b.point)) : std::nullopt;
-    if (!mid) return no_features(out, "v-groove: the root opening's ends miss the laser plane");
-    seam = *mid;
-  }
   // Straight walls: their lines explain the groove's centres (a rounded root's arc does not).
   if (wall_share(*fitted, lines, corners[0].uv.x(), apex.x(), corners[2].uv.x(), cfg) < kMinWallShare)
     return no_features(out, "v-groove: the walls are not straight down to the root (a rounded root)");
-  const GrooveOutline outline{corners[0].uv, ends[0], ends[1], corners[2].uv};
-  const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
-  if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
-  measure_groove(in.sensor, outline, lines[0], in.measured, out);
+  Vec2 seam = apex;
+  auto read = [&](bool closed) {
+    Vec2 at[2] = {ends[0], ends[1]};
+    if (closed) {
+      if (!closed_root(in.sensor, lines[0], corners[0].uv, apex, corners[2].uv, at, seam))
+        return no_features(out, "v-groove: the root misses the laser plane");
+    } else {
+      const auto a = in.sensor.pixel_to_camera(at[0]), b = in.sensor.pixel_to_camera(at[1]);
+      const auto mid = a && b ? in.sensor.camera_to_pixel(0.5 * (a.point + b.point)) : std::nullopt;
+      if (!mid) return no_features(out, "v-groove: the root opening's ends miss the laser plane");
+      seam = *mid;
+    }
+    const GrooveOutline outline{corners[0].uv, at[0], at[1], corners[2].uv};
+    const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
+    if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
+    measure_groove(in.sensor, outline, lines[0], in.measured, out);
+    return true;
+  };
+  if (!read(meet)) return false;
   // With high-low the step's hidden face is a hole between the walls too: an opening
-  // no wider than the step could hide does not tell an open root from a closed one.
-  if (!meet && out.gap_mm < kVOpenOverStep * std::abs(out.mismatch_mm))
-    return no_features(out, "v-groove: a root opening narrower than the high-low step hides (open or closed unsure)");
+  // no wider than the step could hide is read as a closed root.
+  if (!meet && out.gap_mm < kVOpenOverStep * std::abs(out.mismatch_mm) && !read(true)) return false;
   if (!plausible_measures(out))
     return no_features(out, "v-groove: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)");
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
