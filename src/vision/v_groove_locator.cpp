@@ -34,6 +34,9 @@ constexpr float kVRowCutMinAmplitude = 20.0f;
 // An open root's read opening under this share of the high-low is read as a closed
 // root (seed 1 clean: wrong open reads 0.43-0.56 of it, right ones from 0.66).
 constexpr double kVOpenOverStep = 0.6;
+// An open root's ends at most this far (mm) off the plates' step (seed 1 clean:
+// right reads 0.00-0.13, ends found short 0.28-3.0).
+constexpr double kVEndsLevelMm = 0.25;
 // A groove fitted with cuts: each corner at least this confident (corner_fit.cpp).
 constexpr double kVMinCutCornerConfidence = 0.4;
 // Room for the row cuts of both walls beyond one centre per column.
@@ -86,6 +89,17 @@ bool closed_root(const geometry::SensorModel& sensor, const Line2& left_plate, c
   if (!l || !r || !mid) return false;
   ends[0] = *l, ends[1] = *r, seam = *mid;
   return true;
+}
+
+// An open root's two ends: their height difference in the left plate's frame is the
+// plates' step (equal root faces), unless a wall's end was found short.
+bool ends_level(const geometry::SensorModel& sensor, const Line2& left_plate, const Vec2 (&ends)[2],
+                const Vec2& right_edge) noexcept {
+  PlateFrame pf;
+  const auto l = sensor.pixel_to_camera(ends[0]), r = sensor.pixel_to_camera(ends[1]),
+             re = sensor.pixel_to_camera(right_edge);
+  if (!l || !r || !re || !plate_frame(sensor, left_plate, pf)) return false;
+  return std::abs(pf.height(r.point) - pf.height(l.point) - pf.height(re.point)) <= kVEndsLevelMm;
 }
 
 // The groove from coarse left edge, root and right edge: refined as the intersections
@@ -155,7 +169,12 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, WallRowCuts& r
   if (!read(meet)) return false;
   // With high-low the step's hidden face is a hole between the walls too: an opening
   // no wider than the step could hide is read as a closed root.
-  if (!meet && out.gap_mm < kVOpenOverStep * std::abs(out.mismatch_mm) && !read(true)) return false;
+  if (!meet && out.gap_mm < kVOpenOverStep * std::abs(out.mismatch_mm)) {
+    if (!read(true)) return false;
+  } else if (!meet && !ends_level(in.sensor, lines[0], ends, corners[2].uv)) {
+    return no_features(out,
+                       "v-groove: the root opening's ends are not level with the plates (a wall's end found short)");
+  }
   if (!plausible_measures(out))
     return no_features(out, "v-groove: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)");
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
