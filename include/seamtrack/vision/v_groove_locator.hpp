@@ -4,8 +4,12 @@
 // turning point on the groove side (nearest desired_uv when set, §6.3), the edges the
 // strongest opposite-curvature turning points at least a fit's length away on each
 // side, refined as the intersections of four lines; the seam point is the middle of
-// the root opening where the walls end (groove_root.hpp). The walls must be straight
-// down to the root and the groove's 3-D shape plausible. Walls that are not straight,
+// the root opening where the walls end (groove_root.hpp). A wall too short in columns
+// to fit (steep, or its columns lost to the chain filter) is fitted again with cuts
+// across it (WallRowCuts), accepted only with all three corners refined and firm. An
+// open root narrower than the high-low step could hide is read as closed; an open
+// root whose ends are not level with the plates' step (a wall's end found short) is
+// refused. The walls must be straight down to the root and the groove's 3-D shape plausible. Walls that are not straight,
 // or an edge too close to the root to fit: a rounded root (UGrooveLocator); without an
 // edge on one side, a single bevel (BevelLocator); failing that, or without turning
 // points, the root alone where two straight sides meet in a valley (scanned), at half
