@@ -7,6 +7,7 @@
 #include "seamtrack/vision/groove_root.hpp"
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
+#include "seamtrack/vision/stripe.hpp"
 
 namespace seamtrack::vision {
 
@@ -24,6 +25,22 @@ constexpr GrooveLimits kVGrooveLimits{0.5, 50.0, 15 * kRadPerDegree, 100 * kRadP
 // lie on the walls' lines (V-grooves 0.73-0.99, U-grooves 0.33-0.70 on random scenes;
 // wide stripes round the corners).
 constexpr double kMinWallShare = 0.75;
+
+// A row cut's window: this far either side of the coarse wall (coarse corners lie a
+// few px off the refined ones).
+constexpr int kVRowCutHalfPx = 10;
+// A row's peak at least this far above B (grey levels).
+constexpr float kVRowCutMinAmplitude = 20.0f;
+// An open root's read opening under this share of the high-low is read as a closed
+// root (seed 1 clean: wrong open reads 0.43-0.56 of it, right ones from 0.66).
+constexpr double kVOpenOverStep = 0.6;
+// An open root's ends at most this far (mm) off the plates' step (seed 1 clean:
+// right reads 0.00-0.13, ends found short 0.28-3.0).
+constexpr double kVEndsLevelMm = 0.25;
+// A groove fitted with cuts: each corner at least this confident (corner_fit.cpp).
+constexpr double kVMinCutCornerConfidence = 0.4;
+// Room for the row cuts of both walls beyond one centre per column.
+constexpr std::size_t kVRowCutCapacity = 2048;
 
 // The share of centres on the walls (within two RANSAC inlier widths of lines[1] left
 // of the apex, lines[2] right of it), corners excluded.
@@ -74,17 +91,42 @@ bool closed_root(const geometry::SensorModel& sensor, const Line2& left_plate, c
   return true;
 }
 
+// An open root's two ends: their height difference in the left plate's frame is the
+// plates' step (equal root faces), unless a wall's end was found short.
+bool ends_level(const geometry::SensorModel& sensor, const Line2& left_plate, const Vec2 (&ends)[2],
+                const Vec2& right_edge) noexcept {
+  PlateFrame pf;
+  const auto l = sensor.pixel_to_camera(ends[0]), r = sensor.pixel_to_camera(ends[1]),
+             re = sensor.pixel_to_camera(right_edge);
+  if (!l || !r || !re || !plate_frame(sensor, left_plate, pf)) return false;
+  return std::abs(pf.height(r.point) - pf.height(l.point) - pf.height(re.point)) <= kVEndsLevelMm;
+}
+
 // The groove from coarse left edge, root and right edge: refined as the intersections
 // of the four lines between them; the root where the walls end (groove_root.hpp), the
 // seam point the middle of the opening between their ends (3-D), the walls'
 // intersection when they meet.
-bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureSettings& cfg,
+bool from_corners(const LocatorInput& in, CornerRefiner& refiner, WallRowCuts& rows, const FeatureSettings& cfg,
                   const std::array<Vec2, 3>& coarse, FrameResult& out) noexcept {
   Corner corners[3];
   Line2 lines[4];
-  for (int j = 0; j < 3; ++j) corners[j].u = coarse[uz(j)].x(), corners[j].uv = coarse[uz(j)];
-  if (!refiner.refine(in.measured, corners, 3, lines))
-    return no_features(out, "v-groove: a groove side is too short to fit");
+  auto reset = [&] {
+    for (int j = 0; j < 3; ++j) corners[j] = Corner{}, corners[j].u = coarse[uz(j)].x(), corners[j].uv = coarse[uz(j)];
+  };
+  reset();
+  // A steep wall too short in columns to fit: fitted again with its row cuts.
+  const Polyline* fitted = &in.measured;  // the centres the walls were fitted to
+  if (!refiner.refine(in.measured, corners, 3, lines)) {
+    reset();
+    if (!rows.augment(in, coarse.data(), 3) || !refiner.refine(rows.points(), corners, 3, lines))
+      return no_features(out, "v-groove: a groove side is too short to fit");
+    fitted = &rows.points();
+    // Cuts fit whatever is near the coarse path: the groove's corners must all sit
+    // where its lines meet, firmly (seed 1: right reads 0.56-0.90, rounded roots 0.00-0.21).
+    for (const Corner& c : corners)
+      if (!c.refined || c.confidence < kVMinCutCornerConfidence)
+        return no_features(out, "v-groove: a groove side is too short to fit");
+  }
   const Vec2 apex = corners[1].uv;
   const double tol = 2 * cfg.ransac_inlier_px, beyond = 2.0 * cfg.corner_exclusion_px;
   Vec2 ends[2] = {apex, apex}, froms[2] = {apex, apex};
@@ -103,23 +145,36 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
   // Open only where the stripe shows it: a hole between the walls (the opening, or
   // the high-low step's hidden face); a dim spot on a wall is no opening.
   if (!meet && !hole_between(in.measured, ends[0].x(), ends[1].x())) meet = true;
-  Vec2 seam = apex;
-  if (meet) {
-    if (!closed_root(in.sensor, lines[0], corners[0].uv, apex, corners[2].uv, ends, seam))
-      return no_features(out, "v-groove: the root misses the laser plane");
-  } else {
-    const auto a = in.sensor.pixel_to_camera(ends[0]), b = in.sensor.pixel_to_camera(ends[1]);
-    const auto mid = a && b ? in.sensor.camera_to_pixel(0.5 * (a.point + b.point)) : std::nullopt;
-    if (!mid) return no_features(out, "v-groove: the root opening's ends miss the laser plane");
-    seam = *mid;
-  }
   // Straight walls: their lines explain the groove's centres (a rounded root's arc does not).
-  if (wall_share(in.measured, lines, corners[0].uv.x(), apex.x(), corners[2].uv.x(), cfg) < kMinWallShare)
+  if (wall_share(*fitted, lines, corners[0].uv.x(), apex.x(), corners[2].uv.x(), cfg) < kMinWallShare)
     return no_features(out, "v-groove: the walls are not straight down to the root (a rounded root)");
-  const GrooveOutline outline{corners[0].uv, ends[0], ends[1], corners[2].uv};
-  const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
-  if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
-  measure_groove(in.sensor, outline, lines[0], in.measured, out);
+  Vec2 seam = apex;
+  auto read = [&](bool closed) {
+    Vec2 at[2] = {ends[0], ends[1]};
+    if (closed) {
+      if (!closed_root(in.sensor, lines[0], corners[0].uv, apex, corners[2].uv, at, seam))
+        return no_features(out, "v-groove: the root misses the laser plane");
+    } else {
+      const auto a = in.sensor.pixel_to_camera(at[0]), b = in.sensor.pixel_to_camera(at[1]);
+      const auto mid = a && b ? in.sensor.camera_to_pixel(0.5 * (a.point + b.point)) : std::nullopt;
+      if (!mid) return no_features(out, "v-groove: the root opening's ends miss the laser plane");
+      seam = *mid;
+    }
+    const GrooveOutline outline{corners[0].uv, at[0], at[1], corners[2].uv};
+    const GrooveFault fault = check_groove(in.sensor, outline, seam, kVGrooveLimits);
+    if (fault != GrooveFault::none) return no_features(out, v_groove_fault(fault));
+    measure_groove(in.sensor, outline, lines[0], in.measured, out);
+    return true;
+  };
+  if (!read(meet)) return false;
+  // With high-low the step's hidden face is a hole between the walls too: an opening
+  // no wider than the step could hide is read as a closed root.
+  if (!meet && out.gap_mm < kVOpenOverStep * std::abs(out.mismatch_mm)) {
+    if (!read(true)) return false;
+  } else if (!meet && !ends_level(in.sensor, lines[0], ends, corners[2].uv)) {
+    return no_features(out,
+                       "v-groove: the root opening's ends are not level with the plates (a wall's end found short)");
+  }
   if (!plausible_measures(out))
     return no_features(out, "v-groove: a root opening over 3.5 mm or plates more than 2.5 mm apart (not a groove)");
   add_feature(out, FeatureName::left_edge, corners[0].uv, corners[0].confidence);
@@ -131,8 +186,79 @@ bool from_corners(const LocatorInput& in, CornerRefiner& refiner, const FeatureS
 
 }  // namespace
 
+WallRowCuts::WallRowCuts(const VisionSettings& config, int width)
+    : stripe_(config.stripe), excl_(config.features.corner_exclusion_px) {
+  const std::size_t cap = static_cast<std::size_t>(width) + kVRowCutCapacity;
+  pts_.u.assign(cap, 0);
+  pts_.v.assign(cap, 0);
+  scratch_.assign(2 * kVRowCutHalfPx + 8, 0);
+  column_.assign(2 * kVRowCutHalfPx + 8, 0);
+  radius_ = gaussian_kernel(config.preprocess.smooth_sigma, taps_);
+}
+
+bool WallRowCuts::augment(const LocatorInput& in, const Vec2* coarse, int count) noexcept {
+  const Polyline& m = in.measured;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < m.size && n < pts_.u.size(); ++i) pts_.u[n] = m.u[i], pts_.v[n] = m.v[i], ++n;
+  const bool crossings = stripe_.centre == StripeCentre::crossings;
+  const auto bg = static_cast<float>(in.background);
+  bool any = false;
+  for (int j = 0; j + 1 < count; ++j) {
+    const Vec2 a = coarse[j], b = coarse[j + 1];
+    const double du = b.x() - a.x(), dv = b.y() - a.y();
+    if (du <= 0) continue;
+    any = true;
+    // Steep: cut along rows (u across v); else along columns (v across u).
+    const bool by_rows = std::abs(dv) > du;
+    const double k = by_rows ? du / dv : dv / du;  // across per along
+    const double a0 = by_rows ? a.y() : a.x(), b0 = by_rows ? b.y() : b.x();
+    const double c0 = by_rows ? a.x() : a.y();
+    const int along_max = by_rows ? in.frame.height - 1 : in.frame.width - 1;
+    const int across_max = by_rows ? in.frame.width - 1 : in.frame.height - 1;
+    // Rows: the far side (+v) of a stripe falling to the right (k > 0) lies at -u.
+    const auto skew = static_cast<float>(!by_rows ? stripe_.skew : (k > 0 ? 1.0 / stripe_.skew : stripe_.skew));
+    const int r0 = static_cast<int>(std::ceil(std::min(a0, b0))), r1 = static_cast<int>(std::floor(std::max(a0, b0)));
+    for (int r = std::max(0, r0); r <= std::min(along_max, r1) && n < pts_.u.size(); ++r) {
+      const double ce = c0 + (r - a0) * k;
+      const double ue = by_rows ? ce : r;
+      // Corners' neighbourhoods are left out of the fits anyway.
+      if (ue <= a.x() + excl_ || ue >= b.x() - excl_) continue;
+      const int lo = std::max(0, static_cast<int>(std::floor(ce)) - kVRowCutHalfPx),
+                hi = std::min(across_max, static_cast<int>(std::ceil(ce)) + kVRowCutHalfPx);
+      if (hi - lo < 4) continue;
+      const auto len = uz(hi - lo + 1);
+      const std::uint8_t* cut = nullptr;
+      if (by_rows) {
+        cut = in.frame.row(r) + lo;
+      } else {
+        for (std::size_t i = 0; i < len; ++i) column_[i] = in.frame.at(lo + static_cast<int>(i), r);
+        cut = column_.data();
+      }
+      std::uint8_t peak = 0;
+      for (std::size_t i = 0; i < len; ++i) peak = std::max(peak, cut[i]);
+      if (static_cast<float>(peak) - bg < kVRowCutMinAmplitude) continue;
+      const float thr = bg + 0.3f * (static_cast<float>(peak) - bg);
+      const ColumnPeak pk =
+          find_column_peak({cut, len}, {cut, len}, thr, bg,
+                           static_cast<float>(crossings ? stripe_.crossing_level : stripe_.centroid_level), hi - lo - 2,
+                           {taps_, uz(2 * radius_ + 1)}, radius_, {scratch_.data(), len},
+                           crossings ? CentreMode::crossings : CentreMode::centroid, skew);
+      // A run reaching the window's end is a plate or the other wall, not this wall's cut.
+      if (!pk.found || pk.too_wide || pk.upper <= 1.0f || pk.lower >= static_cast<float>(len) - 2.0f) continue;
+      const double across = lo + pk.centre;
+      pts_.u[n] = by_rows ? across : r, pts_.v[n] = by_rows ? r : across, ++n;
+    }
+  }
+  pts_.size = n;
+  return any;
+}
+
 VGrooveLocator::VGrooveLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), refiner_(config.features, width), u_groove_(config, width), bevel_(config, width) {}
+    : cfg_(config.features),
+      refiner_(config.features, width + static_cast<int>(kVRowCutCapacity)),  // room for the row cuts
+      rows_(config, width),
+      u_groove_(config, width),
+      bevel_(config, width) {}
 
 bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;
@@ -154,7 +280,8 @@ bool VGrooveLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   // A rounded root (U): its turning points lie where the walls bend into the arc.
   const char* why = "";
   if (left >= 0 && right >= 0) {
-    if (from_corners(in, refiner_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out)) return true;
+    if (from_corners(in, refiner_, rows_, cfg_, {cs.items[uz(left)].uv, rc.uv, cs.items[uz(right)].uv}, out))
+      return true;
     const char* v_why = out.reason;
     out.feature_count = 0;
     if (!u_groove_.read(in, out, why)) {
@@ -224,11 +351,13 @@ int VGrooveLocator::scan_groove_root(const LocatorInput& in) const noexcept {
 }
 
 VGrooveBorderLocator::VGrooveBorderLocator(const VisionSettings& config, int width)
-    : cfg_(config.features), refiner_(config.features, width) {}
+    : cfg_(config.features),
+      refiner_(config.features, width + static_cast<int>(kVRowCutCapacity)),
+      rows_(config, width) {}
 
 bool VGrooveBorderLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {
   const CornerCandidates& cs = in.candidates;  // b1, bottom, b2, gravity-centre foot
-  return from_corners(in, refiner_, cfg_, {cs.items[0].uv, cs.items[1].uv, cs.items[2].uv}, out);
+  return from_corners(in, refiner_, rows_, cfg_, {cs.items[0].uv, cs.items[1].uv, cs.items[2].uv}, out);
 }
 
 }  // namespace seamtrack::vision
