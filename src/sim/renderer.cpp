@@ -331,7 +331,7 @@ void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) no
   auto meets = [](const Sample& a, const Sample& b) { return a.ok && b.ok && (a.pixel - b.pixel).squaredNorm() < 1.0; };
   // Brighter than the face it turns onto by more than this: the step is blurred.
   constexpr double kStep = 0.9;
-  const double kSameDirection = std::cos(10 * M_PI / 180);  // faces within 10 deg in the image go on
+  const double same_direction = std::cos(10 * M_PI / 180);  // faces within 10 deg in the image go on
   auto step = [&](const Sample& a, const Sample& b) { return meets(a, b) && b.intensity < kStep * a.intensity; };
   for (std::size_t i = 0; i < s.size();) {
     if (!s[i].ok) {
@@ -355,7 +355,7 @@ void Renderer::draw_samples(std::span<const Sample> s, float scale, float dv) no
     auto level = [&](std::size_t end, bool has_next, std::size_t next, int out) {
       if (!has_next || !meets(s[end], s[next])) return 0.0;
       const Vec2 back = heading(end, -out), on = heading(next, out);
-      if (back.squaredNorm() > 0 && on.squaredNorm() > 0 && -back.dot(on) < kSameDirection) return 0.0;
+      if (back.squaredNorm() > 0 && on.squaredNorm() > 0 && -back.dot(on) < same_direction) return 0.0;
       return std::min(1.0, double(s[next].intensity) / std::max(1e-6, double(s[end].intensity)));
     };
     double lv[2] = {level(i, i > 0, i - 1, -1), level(j, j + 1 < s.size(), j + 1, 1)};

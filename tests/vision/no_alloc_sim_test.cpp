@@ -61,12 +61,12 @@ TEST(PipelineSim, NoAllocationOver1000FramesAndDeterministic) {
 // Every family's locator and `joint: auto` (the classifier runs them all) on random
 // tuning-set stills, reset between them: no allocation.
 TEST(PipelineSim, NoAllocationInAnyFamilyOrAuto) {
-  constexpr int kScenes = 24;
-  constexpr std::uint64_t kTuningSeed = 1, kFirstIndex = 700000;
+  constexpr int kRandomScenes = 24;
+  constexpr std::uint64_t kSeed = 1, kFirst = 700000;  // tuning set
   std::vector<cv::Mat> frames;
   geometry::SensorSettings sensor;
-  for (int k = 0; k < kScenes; ++k) {
-    const sim::Scene scene = sim::random_scene(kTuningSeed, kFirstIndex + static_cast<std::uint64_t>(k));
+  for (int k = 0; k < kRandomScenes; ++k) {
+    const sim::Scene scene = sim::random_scene(kSeed, kFirst + static_cast<std::uint64_t>(k));
     sensor = scene.sensor;
     sim::Renderer renderer(scene);
     sim::GroundTruth gt = renderer.make_ground_truth();
