@@ -6,6 +6,7 @@
 
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
+#include "seamtrack/vision/median.hpp"
 
 namespace seamtrack::vision {
 
@@ -72,8 +73,7 @@ StripeBand stripe_band(const common::ImageView& f, const Polyline& m, double bac
   }
   StripeBand b;
   if (n == 0) return b;
-  std::nth_element(w, w + n / 2, w + n);
-  const double fwhm = w[n / 2];
+  const double fwhm = median_in_place(w, n);
   b.half = std::max(1, static_cast<int>(std::lround(0.5 * fwhm)));
   b.off = static_cast<int>(std::ceil(1.5 * fwhm)) + 1;
   b.sigma = fwhm / kButtFwhmPerSigma;
@@ -90,12 +90,6 @@ double band_light(const common::ImageView& f, int c, double v, const StripeBand&
   for (int k = 0; k <= b.half; ++k) above += f.at(r0 - b.off - k, c), below += f.at(r0 + b.off + k, c);
   // The darker side: spatter or a reflection beside the stripe does not dim it.
   return on / (2 * b.half + 1) - std::min(above, below) / (b.half + 1);
-}
-
-double butt_median(double* x, int n) noexcept {
-  if (n <= 0) return kNaN;
-  std::nth_element(x, x + n / 2, x + n);
-  return x[n / 2];
 }
 
 // A lit gap wall below a plate's end (`end` on `line`, the hole towards dir: +1 +u):
@@ -186,7 +180,7 @@ bool ButtLocator::lit_through(const LocatorInput& in, const StripePieces& p, con
     if (const double x = band_light(f, ca, on_line(p.lines[0], ca).y(), band); std::isfinite(x)) ref[n++] = x;
     if (const double x = band_light(f, cz, on_line(p.lines[1], cz).y(), band); std::isfinite(x)) ref[n++] = x;
   }
-  const double plates = butt_median(ref, n);
+  const double plates = median_in_place(ref, n);
   if (!(plates > 0)) return false;
   const double mid = 0.5 * (p.ends[0].x() + p.ends[1].x());
   int c0 = static_cast<int>(std::ceil(p.ends[0].x())) + 1, c1 = static_cast<int>(std::floor(p.ends[1].x())) - 1;
@@ -257,7 +251,7 @@ bool ButtLocator::find_dark_line(const LocatorInput& in, const StripeBand& band,
     if (hi < n) around[m++] = light(hi);
   }
   if (m < kDarkLineAround) return false;
-  const double level = butt_median(around, m);
+  const double level = median_in_place(around, m);
   if (!(level > 0) || lowest >= kDarkLineShare * level) return false;
   // The line alone stands out of the stripe's own speckled light: the deepest dip
   // elsewhere (beyond twice its reach) is well shallower.
@@ -299,7 +293,7 @@ double ButtLocator::plate_peak(const LocatorInput& in, const StripePieces& p) co
         best = std::max(best, (f.at(r - 1, c) + 2.0 * f.at(r, c) + f.at(r + 1, c)) / 4 - in.background);
       ref[n++] = best;
     }
-  return n > 0 ? butt_median(ref, n) : 0.0;
+  return n > 0 ? median_in_place(ref, n) : 0.0;
 }
 
 bool ButtLocator::locate(const LocatorInput& in, FrameResult& out) noexcept {

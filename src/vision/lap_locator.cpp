@@ -6,6 +6,7 @@
 #include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/index.hpp"
 #include "seamtrack/vision/joint_measure.hpp"
+#include "seamtrack/vision/median.hpp"
 
 namespace seamtrack::vision {
 
@@ -252,8 +253,7 @@ double LapLocator::stripe_fwhm(const LocatorInput& in, const Line2& lower, const
     w[n++] = crossing(+1) - crossing(-1);
   }
   if (n == 0) return kDefaultFwhmPx;
-  std::nth_element(w, w + n / 2, w + n);
-  return w[n / 2] * std::abs(lower.dir.x());  // across the line, not down the column
+  return median_in_place(w, n) * std::abs(lower.dir.x());  // across the line, not down the column
 }
 
 // A piece's end along its line: where the light (the brightest within 2 px across)
@@ -273,8 +273,7 @@ Vec2 LapLocator::stripe_end(const LocatorInput& in, const Line2& line, const Vec
   const int c0 = static_cast<int>(std::lround(from.x())) - dir * back;
   double ref[9];
   for (int j = 0; j < 9; ++j) ref[j] = amp(c0 - dir * j);
-  std::nth_element(ref, ref + 4, ref + 9);
-  const double half = 0.5 * ref[4];
+  const double half = 0.5 * median_in_place(ref, 9);
   double prev = amp(c0);
   if (prev < half) return from;
   for (int c = c0, k = 0; k < 2 * back + 8; ++k, c += dir) {

@@ -5,6 +5,7 @@
 
 #include "seamtrack/vision/corner_fit.hpp"
 #include "seamtrack/vision/index.hpp"
+#include "seamtrack/vision/median.hpp"
 #include "seamtrack/vision/pipeline.hpp"
 
 namespace seamtrack::vision {
@@ -55,8 +56,7 @@ Vec2 piece_end(const common::ImageView& f, const Line2& line, const Vec2& from, 
   double ref[9];
   int n = 0;
   for (int j = 1; j <= 9; ++j) ref[n++] = amp(start - step * j);
-  std::nth_element(ref, ref + 4, ref + 9);
-  const double half = 0.5 * ref[4];
+  const double half = 0.5 * median_in_place(ref, n);
   double prev = amp(start);
   int k = start;
   if (prev < half) {  // the last measured centre is already dim: look back
